@@ -1,0 +1,48 @@
+cmake_minimum_required(VERSION 3.25)
+project(pmbc VERSION 0.1.0 LANGUAGES CXX)
+
+# Release by default: the benchmarks and the closed loops want optimised code.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(PMBC_WERROR "Treat compiler warnings as errors (CI)" OFF)
+option(PMBC_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(PMBC_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(PMBC_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+
+# Byte-identical output within one build: no fused multiply-add contraction,
+# no fast-math, no -march=native.
+add_compile_options(-Wall -Wextra -Wpedantic -ffp-contract=off)
+if(PMBC_WERROR)
+  add_compile_options(-Werror)
+endif()
+if(PMBC_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(SUNDIALS 6.4 REQUIRED COMPONENTS ida nvecserial sunmatrixdense sunlinsoldense)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(Ceres REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+
+add_subdirectory(src)
+add_subdirectory(app)
+
+if(PMBC_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+if(PMBC_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(benchmarks)
+endif()

@@ -1,0 +1,51 @@
+#include "atomic_file.hpp"
+
+#include <unistd.h>
+
+#include <charconv>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <system_error>
+
+#include "cli_error.hpp"
+
+namespace pmbc::app {
+
+void WriteFileAtomically(const std::string& path, const std::function<void(std::ostream&)>& write) {
+  namespace fs = std::filesystem;
+  const fs::path target(path);
+  fs::path tmp = target;
+  tmp += ".tmp." + std::to_string(::getpid());
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) {
+      throw InputError("cannot write '" + path +
+                       "': the folder does not exist or is not writable; choose another path");
+    }
+    try {
+      write(out);
+      out.flush();
+      if (!out) throw InputError("writing '" + path + "' failed (disk full?)");
+    } catch (...) {
+      out.close();
+      std::error_code ec;
+      fs::remove(tmp, ec);
+      throw;
+    }
+  }
+  std::error_code ec;
+  fs::rename(tmp, target, ec);
+  if (ec) {
+    fs::remove(tmp, ec);
+    throw InputError("cannot write '" + path + "': " + ec.message());
+  }
+}
+
+std::string FormatDouble(double value) {
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf, value);
+  return std::string(buf, r.ptr);
+}
+
+}  // namespace pmbc::app

@@ -1,0 +1,22 @@
+// Errors of the command line and their exit codes.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+
+namespace pmbc::app {
+
+//! Exit codes of `pmbc`. [docs/cli.md]
+enum ExitCode : int {
+  kExitOk = 0,
+  kExitFailed = 1,       //!< a run that failed numerically
+  kExitUsage = 2,        //!< usage and input errors (bad flag, bad file, bad value)
+};
+
+//! A usage or input error: what is wrong, where, and how to fix it. Exit code 2.
+class InputError : public std::runtime_error {
+ public:
+  explicit InputError(const std::string& message) : std::runtime_error(message) {}
+};
+
+}  // namespace pmbc::app

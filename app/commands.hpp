@@ -1,0 +1,18 @@
+// The subcommands of `pmbc`. Each Add*Command registers its subcommand, flags and help on
+// `app`; when the subcommand is chosen, its parse callback stores the work to do in `action`.
+#pragma once
+
+#include <functional>
+
+#include <CLI/CLI.hpp>
+
+namespace pmbc::app {
+
+//! The work a parsed subcommand does; returns the process exit code.
+using CommandAction = std::function<int()>;
+
+void AddSpeciateCommand(CLI::App& app, CommandAction& action);
+void AddTitrateCommand(CLI::App& app, CommandAction& action);
+void AddRunCommand(CLI::App& app, CommandAction& action);
+
+}  // namespace pmbc::app

@@ -1,0 +1,50 @@
+// pmbc: process-model-based control of wastewater pH (Williams 1989), the command line.
+#include <exception>
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+
+#include "cli_error.hpp"
+#include "commands.hpp"
+
+int main(int argc, char** argv) {
+  using namespace pmbc::app;
+  CLI::App app{
+      "pmbc " PMBC_VERSION
+      ": process-model-based control of wastewater pH, after G. L. Williams (1989).\n"
+      "Exit codes: 0 ok, 1 a run failed numerically, 2 usage or input error."};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "pmbc " PMBC_VERSION);
+  CommandAction action;
+  AddSpeciateCommand(app, action);
+  AddTitrateCommand(app, action);
+  AddRunCommand(app, action);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);  // 0
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);  // prints the message and the usage hint
+    return kExitUsage;  // CLI11 would return 100+; every parse error is a usage error
+  } catch (const InputError& e) {
+    std::cerr << "pmbc: error: " << e.what() << "\n";
+    return kExitUsage;
+  }
+  if (!action) return kExitUsage;
+  try {
+    return action();
+  } catch (const InputError& e) {
+    std::cerr << "pmbc: error: " << e.what() << "\n";
+    return kExitUsage;
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "pmbc: error: " << e.what() << "\n";
+    return kExitUsage;
+  } catch (const std::exception& e) {
+    std::cerr << "pmbc: failed: " << e.what() << "\n";
+    return kExitFailed;
+  }
+}

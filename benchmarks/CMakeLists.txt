@@ -1,0 +1,6 @@
+file(GLOB bm_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bm_*.cpp)
+foreach(src ${bm_sources})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE pmbc_control benchmark::benchmark)
+endforeach()

@@ -1,0 +1,8 @@
+add_library(pmbc_model
+  equilibrium.cpp
+  equilibrium_thesis.cpp
+  titration.cpp
+  water.cpp
+)
+target_include_directories(pmbc_model PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(pmbc_model PUBLIC Eigen3::Eigen)

@@ -1,0 +1,21 @@
+include(GoogleTest)
+
+# One test executable per folder of src/ (and app/), mirroring the source tree.
+function(pmbc_add_test_dir name)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${name}/*_test.cpp)
+  if(NOT sources)
+    return()
+  endif()
+  add_executable(${name}_tests ${sources})
+  target_link_libraries(${name}_tests PRIVATE pmbc_app GTest::gtest_main)
+  target_compile_definitions(${name}_tests PRIVATE
+    PMBC_EXE="$<TARGET_FILE:pmbc>"
+    PMBC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(${name}_tests pmbc)
+  gtest_discover_tests(${name}_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+pmbc_add_test_dir(model)
+pmbc_add_test_dir(estimation)
+pmbc_add_test_dir(control)
+pmbc_add_test_dir(app)
