@@ -4,6 +4,7 @@ add_library(pmbc_app
   cmd_speciate.cpp
   cmd_titrate.cpp
   cmd_run.cpp
+  run_config.cpp
 )
 target_include_directories(pmbc_app PUBLIC ${PROJECT_SOURCE_DIR}/app ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(pmbc_app PUBLIC pmbc_control pmbc_estimation pmbc_model CLI11::CLI11

@@ -1,1 +1,139 @@
-// filled in by the closed-loop work
+#include "control/closed_loop.hpp"
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "model/units.hpp"
+#include "model/water.hpp"
+
+namespace pmbc::control {
+
+std::optional<std::string> Validate(const ClosedLoopOptions& o) {
+  std::ostringstream os;
+  if (!(o.duration_s >= 2.0 * o.plant.dt_s) || !std::isfinite(o.duration_s)) {
+    os << "duration " << o.duration_s << " s must be at least two samples (" << 2 * o.plant.dt_s
+       << " s)";
+    return os.str();
+  }
+  if (!(o.plant.dt_s > 0.0)) return "sample period must be > 0 s";
+  if (!(o.plant.mixer_volume_l > 0.0)) return "plant mixer volume must be > 0 L";
+  if (!(o.plant.base_concentration > 0.0)) return "plant base concentration must be > 0 mol/L";
+  if (!(o.initial_base_flow_lpm >= 0.0)) return "initial base flow must be >= 0 L/min";
+  return Validate(o.controller);
+}
+
+int PassCount(const ClosedLoopOptions& o) {
+  return static_cast<int>(std::lround(o.duration_s / o.plant.dt_s)) - 1;
+}
+
+ClosedLoopSummary RunClosedLoop(const ClosedLoopOptions& o,
+                                model::RandomStream& rng,
+                                const PassObserver& observer) {
+  if (auto err = Validate(o)) throw std::invalid_argument(*err);
+  const double dt = o.plant.dt_s;
+  const double setpoint = o.controller.setpoint_ph;
+
+  model::InfluentDrifts drifts;
+  model::ThesisEngine engine(o.plant);
+  model::InstrumentState instruments;
+  Supervisor supervisor(o.controller);
+  estimation::BaseEstimates base;
+  // Filtered readings: ebfcf=1.11D0 eafcf=2.0D0 ephoutcf=7.0D0 eph2cf=3.5D0 ephincf=2.0D0
+  double ebfcf = 1.11;
+  double eafcf = 2.0;
+  std::array<double, 3> ph_filt = {2.0, 3.5, 7.0};
+  double bfc = o.initial_base_flow_lpm;
+
+  ClosedLoopSummary sum;
+  sum.passes = PassCount(o);
+  bool previous_instant_adapted = false;
+  PassRecord rec;
+  for (int i = 0; i < sum.passes; ++i) {
+    // time=i*dt with i counting completed passes  [PMBC.BAS main program]
+    const double time = static_cast<double>(i) * dt;
+    // 100 bfc1=bfc*split; bfc2=bfc*(1.0D0-split)
+    const double split = supervisor.split();
+    model::MixerInputs in;
+    in.base_flow_1_lpm = bfc * split;
+    in.base_flow_2_lpm = bfc * (1.0 - split);
+    drifts.Update(rng, o.disturbances);
+    in.influent = model::InfluentAt(o.influent, time, drifts);
+    sum.influent_clips += in.influent.clipped;
+
+    const model::PointValues pv = engine.Step(in);
+    const model::Readings r =
+        model::Measure(in.influent.flow_lpm, bfc, pv.ph, instruments, rng, o.instruments);
+    // Filter the process variable readings
+    ebfcf = .6 * r.base_flow_lpm + .4 * ebfcf;
+    eafcf = .6 * r.wastewater_flow_lpm + .4 * eafcf;
+    for (int p = 2; p >= 0; --p) ph_filt[p] = .6 * r.ph[p] + .4 * ph_filt[p];
+
+    estimation::UpdateBaseEstimates(base, ebfcf, eafcf, split, o.controller.base_balance);
+
+    const ControllerInputs ci{.ph_out_measured = r.ph[2],
+                              .ph_filtered = ph_filt,
+                              .wastewater_flow_lpm = eafcf,
+                              .base_flow_lpm = ebfcf,
+                              .influent_temperature_k = pv.temperature_k[0],
+                              .effluent_temperature_k = pv.temperature_k[2]};
+    const SupervisorStep step = supervisor.Step(time, ci, base);
+
+    sum.base_used_l += bfc * dt / model::kSecondsPerMinute;
+    // bfsp=ebfsp; CALL pictl(bfsp, bfc)
+    bfc = model::ValveStep(bfc, supervisor.setpoint_lpm(), o.valve);
+
+    if (step.control_instant) {
+      ++sum.control_instants;
+      // IF (time>200) THEN proIAE=proIAE+ABS(e)
+      if (time > o.iae_start_s) {
+        sum.iae += std::abs(step.error);
+        sum.iae_true += std::abs(setpoint - pv.ph[2]);
+      }
+      if (time <= o.iae_alt_end_s) sum.iae_0_1700 += std::abs(step.error);
+      if (step.adapted && !previous_instant_adapted) ++sum.parameterization_episodes;
+      previous_instant_adapted = step.adapted;
+    }
+    const double dev = std::abs(pv.ph[2] - setpoint);
+    if (dev > 0.5) sum.time_outside_half_s += dt;
+    if (dev > 1.0) sum.time_outside_one_s += dt;
+    for (double t : pv.temperature_k) {
+      if (!model::InsideWaterFitRange(t)) {
+        ++sum.samples_temperature_outside_fit;
+        break;
+      }
+    }
+
+    if (observer) {
+      rec.time_s = time;
+      rec.ph = pv.ph;
+      rec.ph_measured = r.ph;
+      rec.ph_filtered = ph_filt;
+      rec.base_flow_sp_lpm = supervisor.setpoint_lpm();
+      rec.base_flow_lpm = bfc;
+      rec.split = supervisor.split();
+      rec.af_fict = supervisor.acid().af;
+      rec.dg_fict = supervisor.acid().dgf;
+      rec.iae = sum.iae;
+      rec.influent = in.influent;
+      rec.t_mid_k = pv.temperature_k[1];
+      rec.t_out_k = pv.temperature_k[2];
+      rec.e_mid_est = base.e[1];
+      rec.e_out_est = base.e[2];
+      rec.wastewater_flow_filt_lpm = eafcf;
+      rec.base_flow_filt_lpm = ebfcf;
+      rec.sv = supervisor.filter().sv;
+      rec.ph_ss_target = supervisor.ph_ss_target();
+      rec.control_instant = step.control_instant;
+      rec.adapted = step.adapted;
+      observer(rec);
+    }
+  }
+  sum.adaptpar_calls = supervisor.adaptpar_calls();
+  sum.adaptpar_not_converged = supervisor.adaptpar_not_converged();
+  sum.base_used_mol = sum.base_used_l * o.plant.base_concentration;
+  sum.engine = engine.stats();
+  return sum;
+}
+
+}  // namespace pmbc::control

@@ -1,4 +1,5 @@
 add_library(pmbc_estimation
+  estimator_thesis.cpp
   fictitious_acid.cpp
 )
 target_include_directories(pmbc_estimation PUBLIC ${PROJECT_SOURCE_DIR}/src)

@@ -1,6 +1,10 @@
 add_library(pmbc_model
   equilibrium.cpp
   equilibrium_thesis.cpp
+  influent.cpp
+  mixer.cpp
+  random.cpp
+  thesis_engine.cpp
   titration.cpp
   water.cpp
 )

@@ -1,0 +1,93 @@
+// The closed loop: PMBC.BAS's main program, one pass per 0.2 s, in the listing's order:
+// split the base flow -> six drifts -> influent at the pass's time (clipped at zero) ->
+// the engine (influent, mixer 1, mixer 2) -> lags -> noise -> 0.6/0.4 filters -> CalBase
+// -> Sprvsr -> set point -> valve.  [W89 ch. 4-5; SPEC 1.7]
+#pragma once
+
+#include <array>
+#include <functional>
+
+#include "control/supervisor.hpp"
+#include "estimation/base_balance.hpp"
+#include "model/disturbances.hpp"
+#include "model/influent.hpp"
+#include "model/instruments.hpp"
+#include "model/mixer.hpp"
+#include "model/random.hpp"
+#include "model/thesis_engine.hpp"
+#include "model/valve.hpp"
+
+namespace pmbc::control {
+
+//! Everything a closed-loop run needs besides its random stream.
+struct ClosedLoopOptions {
+  model::InfluentSchedule influent = model::StepSchedule();
+  model::PlantParams plant;
+  model::DisturbanceOptions disturbances;
+  model::InstrumentOptions instruments;
+  model::ValveOptions valve;
+  SupervisorOptions controller;
+  double duration_s = 1800.0;            //!< round(D / dt) - 1 passes (8999 for 1800 s) [s]
+  double initial_base_flow_lpm = 1.11;   //!< bfc = bfsp = 1.11D0 [L/min]
+  double iae_start_s = 200.0;            //!< IAE counts control instants with time > this [s]
+  double iae_alt_end_s = 1700.0;         //!< iae_0_1700 counts those with time <= this [s]
+};
+
+//! nullopt when valid, else what is wrong.
+std::optional<std::string> Validate(const ClosedLoopOptions& o);
+
+//! Number of passes of a run: round(duration / dt) - 1.
+int PassCount(const ClosedLoopOptions& o);
+
+//! The values after one pass (row k of the run CSV is pass k + 1).
+struct PassRecord {
+  double time_s = 0.0;                 //!< the listing's `time` during the pass [s]
+  std::array<double, 3> ph{};          //!< true pH at influent, midpoint, effluent [-]
+  std::array<double, 3> ph_measured{}; //!< lagged + noise [-]
+  std::array<double, 3> ph_filtered{}; //!< 0.6/0.4 filtered [-]
+  double base_flow_sp_lpm = 0.0;       //!< set point after the pass [L/min]
+  double base_flow_lpm = 0.0;          //!< valve output, as the next pass uses it [L/min]
+  double split = 0.0;                  //!< as the next pass uses it [-]
+  double af_fict = 0.0;                //!< fictitious acid Af [mol/L]
+  double dg_fict = 0.0;                //!< fictitious acid dGf [cal/mol]
+  double iae = 0.0;                    //!< running IAE [pH s]
+  model::Influent influent;            //!< true influent of the pass
+  double t_mid_k = 0.0, t_out_k = 0.0; //!< mixer temperatures [K]
+  double e_mid_est = 0.0, e_out_est = 0.0;  //!< CalBase's base estimates [mol/L]
+  double wastewater_flow_filt_lpm = 0.0;    //!< eafcf [L/min]
+  double base_flow_filt_lpm = 0.0;          //!< ebfcf [L/min]
+  double sv = 0.0;                     //!< filtered sd of effluent pH [pH]
+  double ph_ss_target = 0.0;           //!< last GMC target [pH]
+  bool control_instant = false;
+  bool adapted = false;                //!< AdaptPar ran in this pass
+};
+
+//! Measures of a whole run.
+struct ClosedLoopSummary {
+  int passes = 0;
+  double iae = 0.0;         //!< sum |setpoint - pH_out,meas| 1 s, control instants after 200 s
+  double iae_0_1700 = 0.0;  //!< the same over control instants with time <= 1700 s (6.5)
+  double iae_true = 0.0;    //!< as iae with the true effluent pH
+  int control_instants = 0;
+  int adaptpar_calls = 0;
+  int adaptpar_not_converged = 0;
+  int parameterization_episodes = 0;  //!< runs of consecutive control instants with AdaptPar
+  double base_used_l = 0.0;           //!< titrant through the valve [L]
+  double base_used_mol = 0.0;         //!< [mol]
+  double time_outside_half_s = 0.0;   //!< true effluent outside setpoint +- 0.5 [s]
+  double time_outside_one_s = 0.0;    //!< true effluent outside setpoint +- 1 [s]
+  int samples_temperature_outside_fit = 0;  //!< passes with any T outside 273-333 K
+  int influent_clips = 0;             //!< concentrations clipped at zero (count)
+  model::EngineStats engine;
+};
+
+//! Called after every pass with its record.
+using PassObserver = std::function<void(const PassRecord&)>;
+
+//! Runs the closed loop with the thesis engine, drawing from `rng` (11 draws per pass).
+//! Throws std::invalid_argument when the options are invalid.
+ClosedLoopSummary RunClosedLoop(const ClosedLoopOptions& options,
+                                model::RandomStream& rng,
+                                const PassObserver& observer = {});
+
+}  // namespace pmbc::control

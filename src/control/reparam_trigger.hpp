@@ -1,0 +1,40 @@
+// When to re-parameterize the model: filtered effluent statistics and trigger 1.
+// [W89 5.1, App. H; PMBC.BAS Sprvsr]
+#pragma once
+
+#include <cmath>
+
+namespace pmbc::control {
+
+//! Settings of steady-state detection and of the trigger.
+struct TriggerOptions {
+  //! sv below this is a steady state. The code's 0.175, a single-precision literal in
+  //! QuickBASIC, so the threshold is the double nearest 0.175f; section 6.1 says 0.18.
+  double sv_threshold = static_cast<double>(0.175f);
+  //! The last change of the base set point must be below this [L/min] (0.01, single).
+  double setpoint_change_threshold_lpm = static_cast<double>(0.01f);
+  double filter_alpha = 0.3;  //!< a2 [-]
+  double xf_initial = 7.0;    //!< xf = 7.0D0 [pH]
+  double vf_initial = 0.15;   //!< vf = 0.15D0 [pH^2]
+};
+
+//! Filtered effluent statistics, updated at each control instant: [W89 App. H]
+//!   xf = 0.3 pH + 0.7 xf;  vf = 0.3 (xf - pH)^2 + 0.7 vf;  sv = vf^0.5
+struct SteadyStateFilter {
+  double xf = 7.0;   //!< [pH]
+  double vf = 0.15;  //!< [pH^2]
+  double sv = 0.0;   //!< [pH]
+  void Update(double ph, double a2) {
+    xf = 0.3 * ph + 0.7 * xf;
+    const double dev = xf - ph;
+    vf = a2 * (dev * dev) + (1 - a2) * vf;
+    sv = std::pow(vf, 0.5);
+  }
+};
+
+//! Trigger 1: parameterize whenever sv < threshold and the last set-point change is small.
+inline bool Trigger1(double sv, double setpoint_change_lpm, const TriggerOptions& o) {
+  return sv < o.sv_threshold && setpoint_change_lpm < o.setpoint_change_threshold_lpm;
+}
+
+}  // namespace pmbc::control

@@ -1,0 +1,136 @@
+#include "control/supervisor.hpp"
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+namespace pmbc::control {
+
+std::optional<std::string> Validate(const GmcOptions& o) {
+  if (!(o.period_s > 0.0)) return "gmc period must be > 0 s";
+  if (!(o.ph_ss_min < o.ph_ss_max)) return "gmc pH_ss clip needs min < max";
+  if (!std::isfinite(o.k1_base) || !std::isfinite(o.k2_base) || !std::isfinite(o.k1_slope) ||
+      !std::isfinite(o.k2_slope)) {
+    return "gmc gains must be finite";
+  }
+  return std::nullopt;
+}
+
+SplitMode ParseSplitMode(const std::string& name) {
+  if (name == "fixed") return SplitMode::kFixed;
+  if (name == "computed") return SplitMode::kComputed;
+  throw std::invalid_argument("unknown split mode '" + name + "'; choose fixed or computed");
+}
+
+std::string ToString(SplitMode mode) { return mode == SplitMode::kFixed ? "fixed" : "computed"; }
+
+std::optional<std::string> Validate(const SupervisorOptions& o) {
+  std::ostringstream os;
+  if (!(o.setpoint_ph >= 0.0 && o.setpoint_ph <= 14.0)) {
+    os << "setpoint " << o.setpoint_ph << " pH is outside 0-14";
+    return os.str();
+  }
+  if (auto g = Validate(o.gmc)) return g;
+  if (!(o.split.fixed > 0.0 && o.split.fixed <= 1.0)) {
+    os << "fixed split " << o.split.fixed << " must lie in (0, 1]";
+    return os.str();
+  }
+  if (!(o.split.initial > 0.0 && o.split.initial <= 1.0)) {
+    os << "initial split " << o.split.initial << " must lie in (0, 1]";
+    return os.str();
+  }
+  if (!(o.split.mid_target_ph >= 0.0 && o.split.mid_target_ph <= 14.0)) {
+    os << "midpoint target " << o.split.mid_target_ph << " pH is outside 0-14";
+    return os.str();
+  }
+  double sum = 0.0;
+  for (double w : o.estimator.weights) {
+    if (!(w >= 0.0) || !std::isfinite(w)) return "weights must be finite and >= 0";
+    sum += w;
+  }
+  if (!(sum > 0.0)) return "at least one weight must be positive";
+  if (!(o.base_balance.mixer_volume_l > 0.0)) return "controller mixer volume must be > 0 L";
+  if (!(o.base_balance.base_concentration > 0.0)) {
+    return "controller base concentration must be > 0 mol/L";
+  }
+  if (!(o.base_flow_max_lpm > 0.0)) return "base flow maximum must be > 0 L/min";
+  return std::nullopt;
+}
+
+Supervisor::Supervisor(const SupervisorOptions& options)
+    : o_(options),
+      ebfsp_(options.initial_setpoint_lpm),
+      split_(options.split.mode == SplitMode::kFixed ? options.split.fixed : options.split.initial),
+      acid_(options.initial_acid) {
+  if (auto err = Validate(options)) throw std::invalid_argument(*err);
+  filter_.xf = o_.trigger.xf_initial;
+  filter_.vf = o_.trigger.vf_initial;
+  ratio_ = ebfsp_ / o_.initial_wastewater_flow_lpm;  // ratio=bfsp/afc
+}
+
+SupervisorStep Supervisor::Step(double time_s,
+                                const ControllerInputs& in,
+                                const estimation::BaseEstimates& base) {
+  SupervisorStep step;
+  const double eafcf = in.wastewater_flow_lpm;
+  if (!(time_s > ctltime_)) {
+    if (o_.ratio_between_instants) ebfsp_ = ratio_ * eafcf;
+    return step;
+  }
+  step.control_instant = true;
+  const double ctldt = o_.gmc.period_s;
+  ctltime_ = ctltime_ + ctldt;
+  const double e = o_.setpoint_ph - in.ph_out_measured;
+  step.error = e;
+  eint_ = eint_ + e * ctldt;
+
+  // SS identification [W89 App. H]
+  filter_.Update(in.ph_out_measured, o_.trigger.filter_alpha);
+
+  // [W89 Eq. 5.2.1] pH_ss = pH_out + K1 e + K2 int(e), clipped to [0, 14]
+  phss_ = GmcTarget(in.ph_out_measured, e, eint_, o_.gmc);
+
+  const estimation::SsinvInputs ssinv{.wastewater_flow_lpm = eafcf,
+                                      .temperature_k = in.effluent_temperature_k,
+                                      .base_concentration = o_.base_balance.base_concentration,
+                                      .denominator = o_.ssinv_denominator};
+  // CALL SSINV: delbfsp = |result before clipping - set point in force|
+  const double obfsp = ebfsp_;
+  ebfsp_ = estimation::SteadyStateBaseFlow(phss_, acid_, ssinv);
+  const double delbfsp = std::abs(ebfsp_ - obfsp);
+  if (ebfsp_ < 0.0) {
+    ebfsp_ = 0.0;
+  } else if (ebfsp_ > o_.base_flow_max_lpm) {
+    ebfsp_ = o_.base_flow_max_lpm;
+  }
+  ratio_ = ebfsp_ / eafcf;
+
+  if (Trigger1(filter_.sv, delbfsp, o_.trigger)) {
+    const estimation::ThesisEstimatorData data{
+        .ph = in.ph_filtered,
+        .base = base.e,
+        .influent_temperature_k = in.influent_temperature_k,
+        .effluent_temperature_k = in.effluent_temperature_k,
+        .wastewater_flow_lpm = eafcf,
+        .base_flow_lpm = in.base_flow_lpm,
+        .split = split_};
+    const estimation::ThesisEstimatorResult r = estimation::AdaptPar(acid_, data, o_.estimator);
+    acid_ = r.acid;
+    ++adaptpar_calls_;
+    if (!r.converged) ++adaptpar_not_converged_;
+    step.adapted = true;
+    eint_ = 0.0;  // irp=0; eint=0.0D0
+  }
+
+  if (o_.split.mode == SplitMode::kComputed) {
+    // CALL SSINV(5.0D0, afic, gfic, eafcf, ebfph5, etoutc, delbfph5)  [W89 App. G]
+    const double ebfph5 = estimation::SteadyStateBaseFlow(o_.split.mid_target_ph, acid_, ssinv);
+    split_ = NextSplit(split_, ebfph5, ebfsp_, o_.split);
+  }
+
+  // ebfsp=ratio*eafcf: inside the control block, so the set point changes only here.
+  ebfsp_ = ratio_ * eafcf;
+  return step;
+}
+
+}  // namespace pmbc::control

@@ -1,0 +1,58 @@
+// Instruments: first-order lags and noise on pH and flow readings. [W89 4.4-4.5;
+// PMBC.BAS PrcsLag, Noise]
+#pragma once
+
+#include <array>
+
+#include "model/random.hpp"
+
+namespace pmbc::model {
+
+//! Discrete first-order lag per sample: y = a u + (1 - a) y. [PMBC.BAS PrcsLag]
+inline double Lag(double u, double y, double a) { return u * a + y * (1.0 - a); }
+
+//! Instrument settings. The code's lags are the default: a = 0.08 for pH (tau 2.5 s) and
+//! 0.0285 for flows (tau 7 s); the text says the opposite. [SPEC 1.3]
+struct InstrumentOptions {
+  double ph_lag = 0.08;          //!< lag coefficient of the pH probes per 0.2 s [-]
+  double flow_lag = 0.0285;      //!< lag coefficient of the flow meters per 0.2 s [-]
+  double ph_noise_sd = 0.12;     //!< [pH units]
+  double af_noise_sd = 0.0005;   //!< wastewater flow meter [L/min]
+  double bf_noise_sd = 0.00025;  //!< base flow meter [L/min]
+};
+
+//! Lagged instrument states, initialised as PMBC.BAS sets them.
+struct InstrumentState {
+  double wastewater_flow_lpm = 2.0;          //!< afl [L/min]
+  double base_flow_lpm = 1.11;               //!< bfl [L/min]
+  std::array<double, 3> ph = {2.0, 3.5, 7.0};  //!< phinl, ph2l, phoutl [-]
+};
+
+//! One pass of measured values (lagged, plus noise).
+struct Readings {
+  double wastewater_flow_lpm = 0.0;  //!< eafc [L/min]
+  double base_flow_lpm = 0.0;        //!< ebfc [L/min]
+  std::array<double, 3> ph{};        //!< ephinc, eph2c, ephoutc [-]
+};
+
+//! PrcsLag then Noise: lag the true values, then add noise in the listing's order of
+//! draws (base flow, wastewater flow, effluent pH, midpoint pH, influent pH).
+inline Readings Measure(double wastewater_flow_lpm,
+                        double base_flow_lpm,
+                        const std::array<double, 3>& ph,
+                        InstrumentState& s,
+                        RandomStream& rng,
+                        const InstrumentOptions& o) {
+  s.wastewater_flow_lpm = Lag(wastewater_flow_lpm, s.wastewater_flow_lpm, o.flow_lag);
+  s.base_flow_lpm = Lag(base_flow_lpm, s.base_flow_lpm, o.flow_lag);
+  for (int i = 0; i < 3; ++i) s.ph[i] = Lag(ph[i], s.ph[i], o.ph_lag);
+  Readings r;
+  r.base_flow_lpm = s.base_flow_lpm + RhinehartGaussian(rng.Uniform(), o.bf_noise_sd);
+  r.wastewater_flow_lpm = s.wastewater_flow_lpm + RhinehartGaussian(rng.Uniform(), o.af_noise_sd);
+  r.ph[2] = s.ph[2] + RhinehartGaussian(rng.Uniform(), o.ph_noise_sd);
+  r.ph[1] = s.ph[1] + RhinehartGaussian(rng.Uniform(), o.ph_noise_sd);
+  r.ph[0] = s.ph[0] + RhinehartGaussian(rng.Uniform(), o.ph_noise_sd);
+  return r;
+}
+
+}  // namespace pmbc::model
