@@ -11,14 +11,21 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
-option(PMBC_WERROR "Treat compiler warnings as errors (CI)" OFF)
+# Warnings are errors in CI's builds (CI=true in the environment), and on request.
+if("$ENV{CI}" STREQUAL "true")
+  set(pmbc_werror_default ON)
+else()
+  set(pmbc_werror_default OFF)
+endif()
+option(PMBC_WERROR "Treat compiler warnings as errors" ${pmbc_werror_default})
 option(PMBC_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(PMBC_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(PMBC_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 
 # Byte-identical output within one build: no fused multiply-add contraction,
 # no fast-math, no -march=native.
-add_compile_options(-Wall -Wextra -Wpedantic -ffp-contract=off)
+# -fno-math-errno changes no result (libm calls only stop setting errno).
+add_compile_options(-Wall -Wextra -Wpedantic -ffp-contract=off -fno-math-errno)
 if(PMBC_WERROR)
   add_compile_options(-Werror)
 endif()

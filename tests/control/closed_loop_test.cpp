@@ -1,0 +1,190 @@
+// The thesis program's closed loop, base case, step scenario: the story of section 6.2
+// and the level of Table 6.4, over the thesis's seeds.
+#include "control/closed_loop.hpp"
+
+#include <bit>
+#include <cmath>
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "model/random.hpp"
+
+namespace pmbc::control {
+namespace {
+
+struct Trace {
+  std::vector<double> time, ph_out;
+  ClosedLoopSummary summary;
+};
+
+Trace RunStep(std::int64_t seed, const ClosedLoopOptions& o = {}) {
+  model::QBasicRandom rng(static_cast<double>(seed));
+  Trace t;
+  t.summary = RunClosedLoop(o, rng, [&t](const PassRecord& r) {
+    t.time.push_back(r.time_s);
+    t.ph_out.push_back(r.ph[2]);
+  });
+  return t;
+}
+
+// First time in [from, before) at which the true effluent enters 7 +- 0.5 and stays there
+// for 30 s; nullopt if none.
+std::optional<double> RegainedAt(const Trace& t, double from, double before) {
+  constexpr double kBand = 0.5;    // [pH] section 6.2's "control is regained"
+  constexpr double kHold_s = 30.0;
+  for (std::size_t i = 0; i < t.time.size(); ++i) {
+    if (t.time[i] < from || t.time[i] >= before) continue;
+    bool held = true;
+    for (std::size_t j = i; j < t.time.size() && t.time[j] < t.time[i] + kHold_s; ++j) {
+      if (std::abs(t.ph_out[j] - 7.0) > kBand) {
+        held = false;
+        break;
+      }
+    }
+    if (held) return t.time[i];
+  }
+  return std::nullopt;
+}
+
+class StepStory : public ::testing::TestWithParam<std::int64_t> {};
+
+TEST_P(StepStory, EffluentRisesAbove11After400sAndIsRegainedBefore600s) {
+  const Trace t = RunStep(GetParam());
+  ASSERT_EQ(t.time.size(), 8999u);
+  double peak = 0.0, peak_time = 0.0;
+  for (std::size_t i = 0; i < t.time.size(); ++i) {
+    if (t.time[i] >= 400.0 && t.time[i] <= 600.0 && t.ph_out[i] > peak) {
+      peak = t.ph_out[i];
+      peak_time = t.time[i];
+    }
+  }
+  EXPECT_GT(peak, 11.0) << "seed " << GetParam();
+  const auto back = RegainedAt(t, peak_time, 600.0);
+  EXPECT_TRUE(back.has_value()) << "seed " << GetParam() << ": not back in 7 +- 0.5 before 600 s";
+}
+
+TEST_P(StepStory, EffluentFallsBelow5p2After1200sAndIsRegainedBefore1450s) {
+  const Trace t = RunStep(GetParam());
+  double low = 14.0, low_time = 0.0;
+  for (std::size_t i = 0; i < t.time.size(); ++i) {
+    if (t.time[i] >= 1200.0 && t.time[i] <= 1450.0 && t.ph_out[i] < low) {
+      low = t.ph_out[i];
+      low_time = t.time[i];
+    }
+  }
+  EXPECT_LT(low, 5.2) << "seed " << GetParam();
+  const auto back = RegainedAt(t, low_time, 1450.0);
+  EXPECT_TRUE(back.has_value()) << "seed " << GetParam() << ": not back in 7 +- 0.5 before 1450 s";
+}
+
+INSTANTIATE_TEST_SUITE_P(ThesisSeeds, StepStory, ::testing::Values(137, 747, 274, 3117));
+
+TEST(ClosedLoop, MeanIaeOverTheThesisSeedsIsNearTable64) {
+  constexpr double kTable64Mean = 586.1;  // [W89 Table 6.4] base case, no errors
+  constexpr double kLevelTol = 0.25;      // level only: the thesis's random stream is unknown
+  double sum = 0.0;
+  for (std::int64_t seed : {137, 747, 274, 3117}) {
+    const double iae = RunStep(seed).summary.iae;
+    std::cout << "seed " << seed << ": IAE " << iae << "\n";
+    sum += iae;
+  }
+  const double mean = sum / 4.0;
+  std::cout << "mean IAE " << mean << " (Table 6.4: 586.1)\n";
+  EXPECT_NEAR(mean / kTable64Mean, 1.0, kLevelTol);
+}
+
+TEST(ClosedLoop, SameSeedGivesBitIdenticalRuns) {
+  std::vector<std::uint64_t> a, b;
+  for (auto* out : {&a, &b}) {
+    model::QBasicRandom rng(747.0);
+    RunClosedLoop({}, rng, [out](const PassRecord& r) {
+      for (double v : {r.ph[0], r.ph[1], r.ph[2], r.ph_measured[2], r.base_flow_lpm, r.split,
+                       r.af_fict, r.dg_fict, r.iae, r.sv}) {
+        out->push_back(std::bit_cast<std::uint64_t>(v));
+      }
+    });
+  }
+  EXPECT_EQ(a, b);
+}
+
+TEST(ClosedLoop, ComputedSplitRunsToTheEndWithFiniteValues) {
+  ClosedLoopOptions o;
+  o.controller.split.mode = SplitMode::kComputed;
+  for (std::int64_t seed : {137, 747, 274, 3117}) {
+    model::QBasicRandom rng(static_cast<double>(seed));
+    int rows = 0;
+    bool finite = true;
+    double split_min = 1.0, split_max = 0.0;
+    const ClosedLoopSummary s = RunClosedLoop(o, rng, [&](const PassRecord& r) {
+      ++rows;
+      finite = finite && std::isfinite(r.ph[2]) && std::isfinite(r.split) &&
+               std::isfinite(r.af_fict) && std::isfinite(r.base_flow_lpm);
+      split_min = std::min(split_min, r.split);
+      split_max = std::max(split_max, r.split);
+    });
+    std::cout << "computed split, seed " << seed << ": IAE " << s.iae << ", split "
+              << split_min << " to " << split_max << "\n";
+    EXPECT_EQ(rows, 8999);
+    EXPECT_TRUE(finite) << "seed " << seed;
+    EXPECT_GE(split_min, 0.6);  // the filtered split stays inside the clip [0.6, 0.8]
+    EXPECT_LE(split_max, 0.8);
+  }
+}
+
+TEST(ClosedLoop, FixedSplitStaysConstant) {
+  ClosedLoopOptions o;
+  o.controller.split.fixed = 0.75;
+  model::QBasicRandom rng(747.0);
+  bool constant = true;
+  RunClosedLoop(o, rng, [&](const PassRecord& r) { constant = constant && r.split == 0.75; });
+  EXPECT_TRUE(constant);
+}
+
+TEST(ClosedLoop, DurationGivesRoundOfDOverDtMinusOnePasses) {
+  ClosedLoopOptions o;
+  o.duration_s = 100.0;
+  EXPECT_EQ(PassCount(o), 499);
+  o.duration_s = 1800.0;
+  EXPECT_EQ(PassCount(o), 8999);
+  model::QBasicRandom rng(747.0);
+  o.duration_s = 10.0;
+  int rows = 0;
+  double last_time = -1.0;
+  RunClosedLoop(o, rng, [&](const PassRecord& r) {
+    ++rows;
+    last_time = r.time_s;
+  });
+  EXPECT_EQ(rows, 49);
+  EXPECT_DOUBLE_EQ(last_time, 9.6);
+}
+
+TEST(ClosedLoop, ControlInstantsAreAtTimeAboveCtltime) {
+  // time > ctltime with ctltime = 0, 1, 2, ...: instants at t = 0.2, 1.2, 2.2 ... s.
+  ClosedLoopOptions o;
+  o.duration_s = 5.0;
+  model::QBasicRandom rng(747.0);
+  std::vector<double> instants;
+  RunClosedLoop(o, rng, [&](const PassRecord& r) {
+    if (r.control_instant) instants.push_back(r.time_s);
+  });
+  ASSERT_EQ(instants.size(), 5u);
+  for (std::size_t k = 0; k < instants.size(); ++k) {
+    EXPECT_NEAR(instants[k], 0.2 + static_cast<double>(k), 1e-12);
+  }
+}
+
+TEST(ClosedLoop, InvalidOptionsAreRejected) {
+  ClosedLoopOptions o;
+  o.controller.split.fixed = 1.5;
+  model::QBasicRandom rng(747.0);
+  EXPECT_THROW(RunClosedLoop(o, rng), std::invalid_argument);
+  o = {};
+  o.duration_s = 0.0;
+  EXPECT_THROW(RunClosedLoop(o, rng), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace pmbc::control
