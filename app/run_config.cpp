@@ -101,14 +101,12 @@ RunSetup MakeRunSetup(const RunConfig& c) {
   } else {
     throw InputError("--scenario '" + c.scenario + "' is not a built-in scenario; choose regulatory, step or ramp");
   }
-  if (c.engine != "thesis") {
-    throw InputError("--engine '" + c.engine + "' is not available; this build has: thesis");
-  }
   try {
+    o.engine = model::ParseEngineKind(c.engine);
     s.rng = model::ParseRandomKind(c.rng);
     o.controller.split.mode = control::ParseSplitMode(c.split_mode);
   } catch (const std::invalid_argument& e) {
-    throw InputError(e.what());
+    throw InputError(std::string("--engine/--rng/--split: ") + e.what());
   }
   if (c.seed < 0) throw InputError("--seed " + std::to_string(c.seed) + " must be >= 0");
   if (s.rng == model::RandomKind::kQBasic && c.seed > 9007199254740992LL) {

@@ -1,6 +1,7 @@
 #include "control/closed_loop.hpp"
 
 #include <cmath>
+#include <memory>
 #include <sstream>
 #include <stdexcept>
 
@@ -35,7 +36,7 @@ ClosedLoopSummary RunClosedLoop(const ClosedLoopOptions& o,
   const double setpoint = o.controller.setpoint_ph;
 
   model::InfluentDrifts drifts;
-  model::ThesisEngine engine(o.plant);
+  const std::unique_ptr<model::PlantEngine> engine = model::MakeEngine(o.engine, o.plant);
   model::InstrumentState instruments;
   Supervisor supervisor(o.controller);
   estimation::BaseEstimates base;
@@ -61,7 +62,7 @@ ClosedLoopSummary RunClosedLoop(const ClosedLoopOptions& o,
     in.influent = model::InfluentAt(o.influent, time, drifts);
     sum.influent_clips += in.influent.clipped;
 
-    const model::PointValues pv = engine.Step(in);
+    const model::PointValues pv = engine->Step(in);
     const model::Readings r =
         model::Measure(in.influent.flow_lpm, bfc, pv.ph, instruments, rng, o.instruments);
     // Filter the process variable readings
@@ -89,6 +90,7 @@ ClosedLoopSummary RunClosedLoop(const ClosedLoopOptions& o,
       if (time > o.iae_start_s) {
         sum.iae += std::abs(step.error);
         sum.iae_true += std::abs(setpoint - pv.ph[2]);
+        if (o.plant.blender) sum.blend_iae_true += std::abs(setpoint - pv.ph_blend);
       }
       if (time <= o.iae_alt_end_s) sum.iae_0_1700 += std::abs(step.error);
       if (step.adapted && !previous_instant_adapted) ++sum.parameterization_episodes;
@@ -97,6 +99,11 @@ ClosedLoopSummary RunClosedLoop(const ClosedLoopOptions& o,
     const double dev = std::abs(pv.ph[2] - setpoint);
     if (dev > 0.5) sum.time_outside_half_s += dt;
     if (dev > 1.0) sum.time_outside_one_s += dt;
+    if (o.plant.blender) {
+      const double dev_blend = std::abs(pv.ph_blend - setpoint);
+      if (dev_blend > 0.5) sum.blend_time_outside_half_s += dt;
+      if (dev_blend > 1.0) sum.blend_time_outside_one_s += dt;
+    }
     for (double t : pv.temperature_k) {
       if (!model::InsideWaterFitRange(t)) {
         ++sum.samples_temperature_outside_fit;
@@ -118,6 +125,7 @@ ClosedLoopSummary RunClosedLoop(const ClosedLoopOptions& o,
       rec.influent = in.influent;
       rec.t_mid_k = pv.temperature_k[1];
       rec.t_out_k = pv.temperature_k[2];
+      rec.ph_blend = pv.ph_blend;
       rec.e_mid_est = base.e[1];
       rec.e_out_est = base.e[2];
       rec.wastewater_flow_filt_lpm = eafcf;
@@ -132,7 +140,7 @@ ClosedLoopSummary RunClosedLoop(const ClosedLoopOptions& o,
   sum.adaptpar_calls = supervisor.adaptpar_calls();
   sum.adaptpar_not_converged = supervisor.adaptpar_not_converged();
   sum.base_used_mol = sum.base_used_l * o.plant.base_concentration;
-  sum.engine = engine.stats();
+  sum.engine = engine->stats();
   return sum;
 }
 

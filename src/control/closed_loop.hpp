@@ -14,7 +14,7 @@
 #include "model/instruments.hpp"
 #include "model/mixer.hpp"
 #include "model/random.hpp"
-#include "model/thesis_engine.hpp"
+#include "model/plant_engine.hpp"
 #include "model/valve.hpp"
 
 namespace pmbc::control {
@@ -22,6 +22,7 @@ namespace pmbc::control {
 //! Everything a closed-loop run needs besides its random stream.
 struct ClosedLoopOptions {
   model::InfluentSchedule influent = model::StepSchedule();
+  model::EngineKind engine = model::EngineKind::kThesis;
   model::PlantParams plant;
   model::DisturbanceOptions disturbances;
   model::InstrumentOptions instruments;
@@ -53,6 +54,7 @@ struct PassRecord {
   double iae = 0.0;                    //!< running IAE [pH s]
   model::Influent influent;            //!< true influent of the pass
   double t_mid_k = 0.0, t_out_k = 0.0; //!< mixer temperatures [K]
+  double ph_blend = 0.0;               //!< true pH leaving the blender (NaN without one) [-]
   double e_mid_est = 0.0, e_out_est = 0.0;  //!< CalBase's base estimates [mol/L]
   double wastewater_flow_filt_lpm = 0.0;    //!< eafcf [L/min]
   double base_flow_filt_lpm = 0.0;          //!< ebfcf [L/min]
@@ -76,6 +78,10 @@ struct ClosedLoopSummary {
   double base_used_mol = 0.0;         //!< [mol]
   double time_outside_half_s = 0.0;   //!< true effluent outside setpoint +- 0.5 [s]
   double time_outside_one_s = 0.0;    //!< true effluent outside setpoint +- 1 [s]
+  //! With a blender: the same three measures of the true pH leaving it.
+  double blend_iae_true = 0.0;
+  double blend_time_outside_half_s = 0.0;
+  double blend_time_outside_one_s = 0.0;
   int samples_temperature_outside_fit = 0;  //!< passes with any T outside 273-333 K
   int influent_clips = 0;             //!< concentrations clipped at zero (count)
   model::EngineStats engine;
@@ -84,7 +90,7 @@ struct ClosedLoopSummary {
 //! Called after every pass with its record.
 using PassObserver = std::function<void(const PassRecord&)>;
 
-//! Runs the closed loop with the thesis engine, drawing from `rng` (11 draws per pass).
+//! Runs the closed loop with the options' engine, drawing from `rng` (11 draws per pass).
 //! Throws std::invalid_argument when the options are invalid.
 ClosedLoopSummary RunClosedLoop(const ClosedLoopOptions& options,
                                 model::RandomStream& rng,

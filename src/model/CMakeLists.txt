@@ -3,6 +3,7 @@ add_library(pmbc_model
   equilibrium_thesis.cpp
   influent.cpp
   mixer.cpp
+  plant_engine.cpp
   random.cpp
   thesis_engine.cpp
   titration.cpp

@@ -17,6 +17,7 @@ PlantState ListingInitialState() {
                              .base = 0.03569131832797428};
   s.mixers[0].temperature_k = 298.0;  // t2c=298D0
   s.mixers[1].temperature_k = 298.0;  // toutc=298D0
+  s.blender = InitialBlender(s);
   return s;
 }
 
@@ -55,6 +56,17 @@ void ThesisEulerStep(PlantState& state, const MixerInputs& in, const PlantParams
     m2.base = m2.base + ((bc * bfc2 + m1.base * wf2) / (wf2 + bfc2) - m2.base) * dt / tau;
     toutc = toutc + ((wf2 * t2c + bfc2 * tb) / (wf2 + bfc2) - toutc) * dt / tau;
   }
+  if (!p.blender) return;
+  // The finishing blender (6.4): the same explicit Euler on mixer 2's outflow.
+  Composition& b = state.blender.composition;
+  double& tbl = state.blender.temperature_k;
+  const double wf3 = af + bfc1 + bfc2;
+  const double tau = kSecondsPerMinute * p.blender_volume_l / wf3;
+  b.weak_acid = b.weak_acid + (m2.weak_acid - b.weak_acid) * dt / tau;
+  b.strong_acid = b.strong_acid + (m2.strong_acid - b.strong_acid) * dt / tau;
+  b.salt = b.salt + (m2.salt - b.salt) * dt / tau;
+  b.base = b.base + (m2.base - b.base) * dt / tau;
+  tbl = tbl + (toutc - tbl) * dt / tau;
 }
 
 }  // namespace pmbc::model

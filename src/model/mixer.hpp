@@ -15,9 +15,11 @@ struct MixerState {
   double temperature_k = 298.0;
 };
 
-//! The plant's differential state: mixer 1 (the midpoint) and mixer 2 (the effluent).
+//! The plant's differential state: mixer 1 (the midpoint), mixer 2 (the effluent) and the
+//! optional finishing blender after mixer 2 (section 6.4; unused without a blender).
 struct PlantState {
   std::array<MixerState, 2> mixers{};
+  MixerState blender;
 };
 
 //! The real plant's parameters (the controller has its own assumed ones).
@@ -26,6 +28,10 @@ struct PlantParams {
   double base_concentration = 0.1;    //!< titrant bc [mol/L]
   double base_temperature_k = 298.0;  //!< titrant tb [K]
   double dt_s = 0.2;                  //!< sample period [s]
+  //! A finishing blender after mixer 2: a third CSTR of fixed volume, same energy balance,
+  //! no base injected; the controller still measures mixer 2's effluent. [W89 6.4]
+  bool blender = false;
+  double blender_volume_l = 5.2;      //!< residence time 100 s at 3.11 L/min [L]
 };
 
 //! The inputs of the mixers over one sample, held constant. [SPEC 1.2]
@@ -40,9 +46,13 @@ struct MixerInputs {
 //! AF = 2 L/min, BF = 1.11 L/min and a 60/40 split (not the listing's initial 0.75).
 PlantState ListingInitialState();
 
+//! The blender's initial state: mixer 2's (the effluent's steady state).
+inline MixerState InitialBlender(const PlantState& s) { return s.mixers[1]; }
+
 //! The explicit Euler step of PMBC.BAS's DataGen over one sample dt [s], mixer 1 first,
 //! mixer 2 from mixer 1's already updated values: [W89 Eq. 4.3.4; PMBC.BAS DataGen]
 //!   c <- c + (c_in,mix - c) dt / tau,  tau = 60 V / F_out  [s]
+//! With a blender, it follows mixer 2 in the same form (an extension: the listing has none).
 void ThesisEulerStep(PlantState& state, const MixerInputs& in, const PlantParams& p);
 
 }  // namespace pmbc::model

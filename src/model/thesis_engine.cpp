@@ -35,6 +35,14 @@ PointValues ThesisEngine::Step(const MixerInputs& in) {
     Count(r);
     out.ph[i] = r.ph;
   }
+  if (params_.blender) {
+    const double t = state_.blender.temperature_k;
+    const ThesisSpeciationResult r = ThesisSpeciation(
+        state_.blender.composition, DissociationConstant(g, t), WaterIonProduct(t), newton_[3]);
+    Count(r);
+    out.ph_blend = r.ph;
+    out.temperature_blend_k = t;
+  }
   return out;
 }
 
