@@ -21,6 +21,7 @@ std::optional<std::string> Validate(const ClosedLoopOptions& o) {
   if (!(o.plant.mixer_volume_l > 0.0)) return "plant mixer volume must be > 0 L";
   if (!(o.plant.base_concentration > 0.0)) return "plant base concentration must be > 0 mol/L";
   if (!(o.initial_base_flow_lpm >= 0.0)) return "initial base flow must be >= 0 L/min";
+  if (o.controller_kind == ControllerKind::kPi) return Validate(o.pi);
   return Validate(o.controller);
 }
 
@@ -33,12 +34,27 @@ ClosedLoopSummary RunClosedLoop(const ClosedLoopOptions& o,
                                 const PassObserver& observer) {
   if (auto err = Validate(o)) throw std::invalid_argument(*err);
   const double dt = o.plant.dt_s;
-  const double setpoint = o.controller.setpoint_ph;
+  const double setpoint =
+      o.controller_kind == ControllerKind::kPi ? o.pi.setpoint_ph : o.controller.setpoint_ph;
 
   model::InfluentDrifts drifts;
   const std::unique_ptr<model::PlantEngine> engine = model::MakeEngine(o.engine, o.plant);
   model::InstrumentState instruments;
-  Supervisor supervisor(o.controller);
+  ClosedLoopSummary sum;
+  std::unique_ptr<Controller> controller;
+  if (o.controller_kind == ControllerKind::kPi) {
+    PiOptions pi = o.pi;
+    if (std::isnan(pi.kc) || std::isnan(pi.ti_s)) {
+      const Fopdt m = IdentifyFopdt(o.plant, o.instruments, o.valve, o.initial_base_flow_lpm,
+                                    pi.split);
+      TuneSimc(m, pi);
+      sum.pi_model = m;
+    }
+    sum.pi_tuning = pi;
+    controller = std::make_unique<PiController>(pi);
+  } else {
+    controller = std::make_unique<Supervisor>(o.controller);
+  }
   estimation::BaseEstimates base;
   // Filtered readings: ebfcf=1.11D0 eafcf=2.0D0 ephoutcf=7.0D0 eph2cf=3.5D0 ephincf=2.0D0
   double ebfcf = 1.11;
@@ -46,7 +62,6 @@ ClosedLoopSummary RunClosedLoop(const ClosedLoopOptions& o,
   std::array<double, 3> ph_filt = {2.0, 3.5, 7.0};
   double bfc = o.initial_base_flow_lpm;
 
-  ClosedLoopSummary sum;
   sum.passes = PassCount(o);
   bool previous_instant_adapted = false;
   PassRecord rec;
@@ -54,7 +69,7 @@ ClosedLoopSummary RunClosedLoop(const ClosedLoopOptions& o,
     // time=i*dt with i counting completed passes  [PMBC.BAS main program]
     const double time = static_cast<double>(i) * dt;
     // 100 bfc1=bfc*split; bfc2=bfc*(1.0D0-split)
-    const double split = supervisor.split();
+    const double split = controller->split();
     model::MixerInputs in;
     in.base_flow_1_lpm = bfc * split;
     in.base_flow_2_lpm = bfc * (1.0 - split);
@@ -78,11 +93,11 @@ ClosedLoopSummary RunClosedLoop(const ClosedLoopOptions& o,
                               .base_flow_lpm = ebfcf,
                               .influent_temperature_k = pv.temperature_k[0],
                               .effluent_temperature_k = pv.temperature_k[2]};
-    const SupervisorStep step = supervisor.Step(time, ci, base);
+    const ControllerStep step = controller->Step(time, ci, base);
 
     sum.base_used_l += bfc * dt / model::kSecondsPerMinute;
     // bfsp=ebfsp; CALL pictl(bfsp, bfc)
-    bfc = model::ValveStep(bfc, supervisor.setpoint_lpm(), o.valve);
+    bfc = model::ValveStep(bfc, step.setpoint_lpm, o.valve);
 
     if (step.control_instant) {
       ++sum.control_instants;
@@ -116,11 +131,11 @@ ClosedLoopSummary RunClosedLoop(const ClosedLoopOptions& o,
       rec.ph = pv.ph;
       rec.ph_measured = r.ph;
       rec.ph_filtered = ph_filt;
-      rec.base_flow_sp_lpm = supervisor.setpoint_lpm();
+      rec.base_flow_sp_lpm = step.setpoint_lpm;
       rec.base_flow_lpm = bfc;
-      rec.split = supervisor.split();
-      rec.af_fict = supervisor.acid().af;
-      rec.dg_fict = supervisor.acid().dgf;
+      rec.split = step.split;
+      rec.af_fict = step.af_fict;
+      rec.dg_fict = step.dg_fict;
       rec.iae = sum.iae;
       rec.influent = in.influent;
       rec.t_mid_k = pv.temperature_k[1];
@@ -130,15 +145,15 @@ ClosedLoopSummary RunClosedLoop(const ClosedLoopOptions& o,
       rec.e_out_est = base.e[2];
       rec.wastewater_flow_filt_lpm = eafcf;
       rec.base_flow_filt_lpm = ebfcf;
-      rec.sv = supervisor.filter().sv;
-      rec.ph_ss_target = supervisor.ph_ss_target();
+      rec.sv = step.sv;
+      rec.ph_ss_target = step.ph_ss_target;
       rec.control_instant = step.control_instant;
       rec.adapted = step.adapted;
       observer(rec);
     }
   }
-  sum.adaptpar_calls = supervisor.adaptpar_calls();
-  sum.adaptpar_not_converged = supervisor.adaptpar_not_converged();
+  sum.adaptpar_calls = controller->counters().adaptpar_calls;
+  sum.adaptpar_not_converged = controller->counters().adaptpar_not_converged;
   sum.base_used_mol = sum.base_used_l * o.plant.base_concentration;
   sum.engine = engine->stats();
   return sum;

@@ -7,6 +7,8 @@
 #include <array>
 #include <functional>
 
+#include "control/controller.hpp"
+#include "control/pi.hpp"
 #include "control/supervisor.hpp"
 #include "estimation/base_balance.hpp"
 #include "model/disturbances.hpp"
@@ -27,7 +29,9 @@ struct ClosedLoopOptions {
   model::DisturbanceOptions disturbances;
   model::InstrumentOptions instruments;
   model::ValveOptions valve;
-  SupervisorOptions controller;
+  ControllerKind controller_kind = ControllerKind::kPmbc;
+  SupervisorOptions controller;  //!< the PMBC supervisor's settings
+  PiOptions pi;                  //!< the PI baseline's (kc, ti NaN: SIMC at the start)
   double duration_s = 1800.0;            //!< round(D / dt) - 1 passes (8999 for 1800 s) [s]
   double initial_base_flow_lpm = 1.11;   //!< bfc = bfsp = 1.11D0 [L/min]
   double iae_start_s = 200.0;            //!< IAE counts control instants with time > this [s]
@@ -85,6 +89,9 @@ struct ClosedLoopSummary {
   int samples_temperature_outside_fit = 0;  //!< passes with any T outside 273-333 K
   int influent_clips = 0;             //!< concentrations clipped at zero (count)
   model::EngineStats engine;
+  //! The PI baseline's identified model and tuning (controller_kind = kPi only).
+  std::optional<Fopdt> pi_model;
+  std::optional<PiOptions> pi_tuning;
 };
 
 //! Called after every pass with its record.

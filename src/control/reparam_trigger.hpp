@@ -6,8 +6,32 @@
 
 namespace pmbc::control {
 
+//! When the model is re-parameterized. [W89 5.1, Table 6.6]
+enum class TriggerKind {
+  kEverySteadyInstant = 1,  //!< trigger 1: whenever a steady state is identified (base case)
+  kOncePerSteadyState = 2,  //!< trigger 2: once per steady state, until it is lost
+};
+
+//! How trigger 2 decides that the steady state is lost.
+enum class SteadyStateLoss {
+  kSvAbove,      //!< sv > sv_lost (0.22, Table 6.6's footnote)
+  kPhDeviation,  //!< |pH_out - pH_at_ss| > ph_deviation_lost (0.5; chapter 7's proposal)
+};
+
 //! Settings of steady-state detection and of the trigger.
 struct TriggerOptions {
+  TriggerKind kind = TriggerKind::kEverySteadyInstant;
+  SteadyStateLoss loss = SteadyStateLoss::kSvAbove;
+  double sv_lost = 0.22;            //!< trigger 2's loss threshold on sv [pH]
+  double ph_deviation_lost = 0.5;   //!< chapter 7's loss threshold on |pH_out - pH_at_ss| [pH]
+  //! Chapter 7: also parameterize when the filtered effluent leaves setpoint +- band, once at
+  //! each exit (or at every control instant outside the band with band_every_instant).
+  bool band_exit = false;
+  double band = 1.0;                //!< [pH]
+  bool band_every_instant = false;
+  //! Chapter 7: keep the integral of the control law at a parameterization instead of
+  //! zeroing it (the listing zeroes it).
+  bool keep_integral = false;
   //! sv below this is a steady state. The code's 0.175, a single-precision literal in
   //! QuickBASIC, so the threshold is the double nearest 0.175f; section 6.1 says 0.18.
   double sv_threshold = static_cast<double>(0.175f);

@@ -68,13 +68,14 @@ Supervisor::Supervisor(const SupervisorOptions& options)
   ratio_ = ebfsp_ / o_.initial_wastewater_flow_lpm;  // ratio=bfsp/afc
 }
 
-SupervisorStep Supervisor::Step(double time_s,
+ControllerStep Supervisor::Step(double time_s,
                                 const ControllerInputs& in,
                                 const estimation::BaseEstimates& base) {
-  SupervisorStep step;
+  ControllerStep step;
   const double eafcf = in.wastewater_flow_lpm;
   if (!(time_s > ctltime_)) {
     if (o_.ratio_between_instants) ebfsp_ = ratio_ * eafcf;
+    Snapshot(step);
     return step;
   }
   step.control_instant = true;
@@ -105,7 +106,7 @@ SupervisorStep Supervisor::Step(double time_s,
   }
   ratio_ = ebfsp_ / eafcf;
 
-  if (Trigger1(filter_.sv, delbfsp, o_.trigger)) {
+  if (ShouldParameterize(in, delbfsp)) {
     const estimation::ThesisEstimatorData data{
         .ph = in.ph_filtered,
         .base = base.e,
@@ -119,7 +120,7 @@ SupervisorStep Supervisor::Step(double time_s,
     ++adaptpar_calls_;
     if (!r.converged) ++adaptpar_not_converged_;
     step.adapted = true;
-    eint_ = 0.0;  // irp=0; eint=0.0D0
+    if (!o_.trigger.keep_integral) eint_ = 0.0;  // irp=0; eint=0.0D0
   }
 
   if (o_.split.mode == SplitMode::kComputed) {
@@ -130,7 +131,55 @@ SupervisorStep Supervisor::Step(double time_s,
 
   // ebfsp=ratio*eafcf: inside the control block, so the set point changes only here.
   ebfsp_ = ratio_ * eafcf;
+  Snapshot(step);
   return step;
 }
+
+bool Supervisor::ShouldParameterize(const ControllerInputs& in, double setpoint_change_lpm) {
+  const TriggerOptions& t = o_.trigger;
+  // IF (sv < 0.175) AND (delbfsp < 0.01)  [PMBC.BAS Sprvsr]
+  const bool steady = Trigger1(filter_.sv, setpoint_change_lpm, t);
+  bool fire = false;
+  if (t.kind == TriggerKind::kEverySteadyInstant) {
+    fire = steady;
+  } else {
+    // Trigger 2: once per steady state, until the steady state is lost. [W89 Table 6.6]
+    if (in_steady_state_) {
+      const bool lost = t.loss == SteadyStateLoss::kSvAbove
+                            ? filter_.sv > t.sv_lost
+                            : std::abs(in.ph_out_measured - ph_at_ss_) > t.ph_deviation_lost;
+      if (lost) in_steady_state_ = false;
+    }
+    if (!in_steady_state_ && steady) {
+      fire = true;
+      in_steady_state_ = true;
+      ph_at_ss_ = filter_.xf;
+    }
+  }
+  if (t.band_exit) {
+    // Chapter 7: parameterize when the (filtered) effluent leaves setpoint +- band.
+    const bool outside = std::abs(o_.setpoint_ph - in.ph_filtered[2]) > t.band;
+    if (outside && (!outside_band_ || t.band_every_instant)) fire = true;
+    outside_band_ = outside;
+  }
+  return fire;
+}
+
+void Supervisor::Snapshot(ControllerStep& step) const {
+  step.setpoint_lpm = ebfsp_;
+  step.split = split_;
+  step.af_fict = acid_.af;
+  step.dg_fict = acid_.dgf;
+  step.sv = filter_.sv;
+  step.ph_ss_target = phss_;
+}
+
+ControllerKind ParseControllerKind(const std::string& name) {
+  if (name == "pmbc") return ControllerKind::kPmbc;
+  if (name == "pi") return ControllerKind::kPi;
+  throw std::invalid_argument("unknown controller '" + name + "'; choose pmbc or pi");
+}
+
+std::string ToString(ControllerKind kind) { return kind == ControllerKind::kPmbc ? "pmbc" : "pi"; }
 
 }  // namespace pmbc::control

@@ -6,6 +6,7 @@
 #include <optional>
 #include <string>
 
+#include "control/controller.hpp"
 #include "control/gmc.hpp"
 #include "control/reparam_trigger.hpp"
 #include "control/split.hpp"
@@ -36,43 +37,31 @@ struct SupervisorOptions {
 //! nullopt when valid, else what is wrong (names the setting, its unit, the allowed range).
 std::optional<std::string> Validate(const SupervisorOptions& o);
 
-//! What the controller reads each pass (all measured; nothing of the true plant).
-struct ControllerInputs {
-  double ph_out_measured = 7.0;          //!< ephoutc [pH]
-  std::array<double, 3> ph_filtered{};   //!< ephincf, eph2cf, ephoutcf [pH]
-  double wastewater_flow_lpm = 2.0;      //!< eafcf, filtered [L/min]
-  double base_flow_lpm = 1.11;           //!< ebfcf, filtered [L/min]
-  double influent_temperature_k = 298.0; //!< etinc [K]
-  double effluent_temperature_k = 298.0; //!< etoutc [K]
-};
-
-//! What one pass of the supervisor did.
-struct SupervisorStep {
-  bool control_instant = false;  //!< time > ctltime
-  bool adapted = false;          //!< AdaptPar ran
-  double error = 0.0;            //!< e = setpoint - pH_out,measured at the instant [pH]
-};
-
-class Supervisor {
+class Supervisor final : public Controller {
  public:
   explicit Supervisor(const SupervisorOptions& options);
 
   //! One pass at the listing's `time` [s] (control only when time > ctltime) with CalBase's
   //! base estimates. Updates the set point, the split and the model.
-  SupervisorStep Step(double time_s,
+  ControllerStep Step(double time_s,
                       const ControllerInputs& in,
-                      const estimation::BaseEstimates& base);
+                      const estimation::BaseEstimates& base) override;
+  double split() const override { return split_; }  //!< the split in force [-]
+  ControllerCounters counters() const override {
+    return {.adaptpar_calls = adaptpar_calls_, .adaptpar_not_converged = adaptpar_not_converged_};
+  }
 
   double setpoint_lpm() const { return ebfsp_; }    //!< ebfsp, the base flow set point [L/min]
-  double split() const { return split_; }           //!< the split in force [-]
   const estimation::FictitiousAcid& acid() const { return acid_; }
   const SteadyStateFilter& filter() const { return filter_; }
   double ph_ss_target() const { return phss_; }     //!< last GMC target [pH]
   double error_integral() const { return eint_; }   //!< [pH s]
-  int adaptpar_calls() const { return adaptpar_calls_; }
-  int adaptpar_not_converged() const { return adaptpar_not_converged_; }
 
  private:
+  //! The re-parameterization decision at a control instant (trigger 1 or 2, chapter 7).
+  bool ShouldParameterize(const ControllerInputs& in, double setpoint_change_lpm);
+  void Snapshot(ControllerStep& step) const;
+
   SupervisorOptions o_;
   double ctltime_ = 0.0;
   double eint_ = 0.0;
@@ -82,6 +71,9 @@ class Supervisor {
   double phss_ = 0.0;
   SteadyStateFilter filter_;
   estimation::FictitiousAcid acid_;
+  bool in_steady_state_ = false;  //!< trigger 2: a steady state was identified and not lost
+  double ph_at_ss_ = 0.0;         //!< xf when that steady state was identified [pH]
+  bool outside_band_ = false;     //!< the filtered effluent was outside setpoint +- band
   int adaptpar_calls_ = 0;
   int adaptpar_not_converged_ = 0;
 };

@@ -19,6 +19,10 @@ struct InstrumentOptions {
   double ph_noise_sd = 0.12;     //!< [pH units]
   double af_noise_sd = 0.0005;   //!< wastewater flow meter [L/min]
   double bf_noise_sd = 0.00025;  //!< base flow meter [L/min]
+  //! Calibration errors, added to the readings after the noise (section 6.5, Table 6.4).
+  std::array<double, 3> ph_bias = {0.0, 0.0, 0.0};  //!< influent, midpoint, effluent [pH]
+  double af_bias_lpm = 0.0;      //!< wastewater flow meter [L/min]
+  double bf_bias_lpm = 0.0;      //!< base flow meter [L/min]
 };
 
 //! Lagged instrument states, initialised as PMBC.BAS sets them.
@@ -52,6 +56,10 @@ inline Readings Measure(double wastewater_flow_lpm,
   r.ph[2] = s.ph[2] + RhinehartGaussian(rng.Uniform(), o.ph_noise_sd);
   r.ph[1] = s.ph[1] + RhinehartGaussian(rng.Uniform(), o.ph_noise_sd);
   r.ph[0] = s.ph[0] + RhinehartGaussian(rng.Uniform(), o.ph_noise_sd);
+  // A bias of 0 leaves the reading's bits unchanged (x + 0.0 == x for every finite x).
+  r.base_flow_lpm += o.bf_bias_lpm;
+  r.wastewater_flow_lpm += o.af_bias_lpm;
+  for (int i = 0; i < 3; ++i) r.ph[i] += o.ph_bias[i];
   return r;
 }
 

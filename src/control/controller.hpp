@@ -1,0 +1,64 @@
+// What every controller of the closed loop reads and returns, and the interface the closed
+// loop drives: the PMBC supervisor (supervisor.hpp) and the conventional PI baseline (pi.hpp).
+#pragma once
+
+#include <array>
+#include <limits>
+#include <string>
+
+#include "estimation/base_balance.hpp"
+
+namespace pmbc::control {
+
+//! What a controller reads each pass (all measured; nothing of the true plant).
+struct ControllerInputs {
+  double ph_out_measured = 7.0;          //!< ephoutc [pH]
+  std::array<double, 3> ph_filtered{};   //!< ephincf, eph2cf, ephoutcf [pH]
+  double wastewater_flow_lpm = 2.0;      //!< eafcf, filtered [L/min]
+  double base_flow_lpm = 1.11;           //!< ebfcf, filtered [L/min]
+  double influent_temperature_k = 298.0; //!< etinc [K]
+  double effluent_temperature_k = 298.0; //!< etoutc [K]
+};
+
+//! What one pass of a controller did, and its state after it (for the run's records).
+struct ControllerStep {
+  bool control_instant = false;  //!< a control action was taken in this pass
+  bool adapted = false;          //!< the model was re-parameterized in this pass
+  double error = 0.0;            //!< e = setpoint - pH_out,measured at the instant [pH]
+  double setpoint_lpm = 0.0;     //!< base flow set point after the pass [L/min]
+  double split = 0.6;            //!< split as the next pass uses it [-]
+  double af_fict = std::numeric_limits<double>::quiet_NaN();   //!< model Af [mol/L]
+  double dg_fict = std::numeric_limits<double>::quiet_NaN();   //!< model dGf [cal/mol]
+  double sv = std::numeric_limits<double>::quiet_NaN();        //!< filtered sd of pH_out [pH]
+  double ph_ss_target = std::numeric_limits<double>::quiet_NaN();  //!< GMC target [pH]
+};
+
+//! Counters over a run.
+struct ControllerCounters {
+  int adaptpar_calls = 0;          //!< parameterizations [-]
+  int adaptpar_not_converged = 0;  //!< of which the thesis's Newton did not converge [-]
+};
+
+//! A controller driven once per 0.2 s pass by the closed loop.
+class Controller {
+ public:
+  virtual ~Controller() = default;
+  //! One pass at the listing's `time` [s], with CalBase's base estimates.
+  virtual ControllerStep Step(double time_s,
+                              const ControllerInputs& in,
+                              const estimation::BaseEstimates& base) = 0;
+  //! The split the next pass uses [-].
+  virtual double split() const = 0;
+  virtual ControllerCounters counters() const = 0;
+};
+
+//! Which controller a run uses.
+enum class ControllerKind {
+  kPmbc,  //!< the thesis's supervisory GMC with the fictitious-acid model
+  kPi,    //!< a PI loop on effluent pH (the conventional baseline)
+};
+
+ControllerKind ParseControllerKind(const std::string& name);  //!< "pmbc" or "pi"
+std::string ToString(ControllerKind kind);
+
+}  // namespace pmbc::control
