@@ -1,10 +1,245 @@
+// `pmbc titrate`: the titration curve of a wastewater with strong base, and the process
+// gain along it [W89 Fig. 2.3]. [docs/cli.md]
+//
+// CSV columns: base_mol_per_l [mol/L], ph [-], gain = dpH/d(base) [pH units per mol/L].
+// With --out FILE the CSV goes to FILE (written whole or not at all) and a short summary to
+// standard output; without it the CSV goes to standard output, alone, and a one-line
+// summary to standard error.
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <ostream>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <system_error>
+#include <vector>
+
+#include "atomic_file.hpp"
+#include "cli_error.hpp"
 #include "commands.hpp"
+#include "csv.hpp"
+#include "model/composition.hpp"
+#include "model/equilibrium.hpp"
+#include "model/titration.hpp"
+#include "model/water.hpp"
+#include "model/weak_acid.hpp"
 
 namespace pmbc::app {
+namespace {
+
+//! The thesis's base wastewater [mol/L]: the regulatory scenario and the step scenario's
+//! first composition, as the code has it. [SPEC 1.5, W89 Table 6.1, PMBC.BAS]
+constexpr model::Composition kBaseWastewater{
+    .weak_acid = 0.05, .strong_acid = 0.0055, .salt = 0.005, .base = 0.0};
+//! Weak-acid Gibbs energy of dissociation of the base wastewater [cal/mol]. [SPEC 1.5]
+constexpr double kBaseDgCalPerMol = 5000.0;
+//! Temperature of the base wastewater [K]. [SPEC 1.5]
+constexpr double kBaseTemperatureK = 298.0;
+//! Most points a titration may ask for [-]: about 60 MB of CSV.
+constexpr int kMaxPoints = 1'000'000;
+//! The pH the summary reports the base for [-]: the thesis's setpoint. [SPEC 1.5]
+constexpr double kSummaryPh = 7.0;
+
+// The flags are kept as text and read with ParseNumberText (std::from_chars), as the CSV
+// cells are, rather than by CLI11 (strtold: locale-dependent, accepts "nan" and hex).
+struct TitrateArgs {
+  std::string weak_acid = FormatDouble(kBaseWastewater.weak_acid);
+  std::string strong_acid = FormatDouble(kBaseWastewater.strong_acid);
+  std::string salt = FormatDouble(kBaseWastewater.salt);
+  std::string dg = FormatDouble(kBaseDgCalPerMol);
+  std::string temperature = FormatDouble(kBaseTemperatureK);
+  std::string base_min = FormatDouble(model::TitrationOptions{}.base_min);
+  std::string base_max = FormatDouble(model::TitrationOptions{}.base_max);
+  std::string points = std::to_string(model::TitrationOptions{}.points);
+  std::string out_path;  // empty or "-": standard output
+  bool allow_extrapolation = false;
+};
+
+double FlagNumber(std::string_view flag, const std::string& text) {
+  const ParsedNumber parsed = ParseNumberText(text);
+  if (parsed.problem != NumberProblem::kNone) {
+    throw InputError(std::string(flag) + ": " + DescribeNumberProblem(text, parsed.problem));
+  }
+  return parsed.value;
+}
+
+double FlagConcentration(std::string_view flag, const std::string& text) {
+  const double value = FlagNumber(flag, text);
+  if (value < 0.0) {
+    throw InputError(std::string(flag) + ": \"" + text +
+                     "\" is negative; concentrations must be >= 0 mol/L");
+  }
+  return value;
+}
+
+int FlagPoints(const std::string& text) {
+  int value = 0;
+  const char* const first = text.data();
+  const char* const last = first + text.size();
+  const auto [ptr, ec] = std::from_chars(first, last, value);
+  if (ec != std::errc() || ptr != last || value < 2 || value > kMaxPoints) {
+    throw InputError("--points: \"" + text + "\" is not a whole number from 2 to " +
+                     std::to_string(kMaxPoints));
+  }
+  return value;
+}
+
+// "%.*g" of a double, for human summaries (the CSV uses FormatDouble).
+std::string Sig(double value, int digits) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*g", digits, value);
+  return buf;
+}
+
+//! Base [mol/L] at which the curve crosses pH `ph` [-], by linear interpolation between
+//! the two points around it; nullopt when the curve does not reach it.
+std::optional<double> BaseAtPh(const std::vector<model::TitrationPoint>& curve, double ph) {
+  for (std::size_t i = 0; i + 1 < curve.size(); ++i) {
+    const model::TitrationPoint& a = curve[i];
+    const model::TitrationPoint& b = curve[i + 1];
+    if (a.ph <= ph && ph <= b.ph) {
+      if (b.ph == a.ph) return a.base;
+      //   base = base_a + (pH - pH_a) (base_b - base_a) / (pH_b - pH_a)
+      return a.base + (ph - a.ph) * (b.base - a.base) / (b.ph - a.ph);
+    }
+  }
+  return std::nullopt;
+}
+
+int RunTitrate(const TitrateArgs& args) {
+  // Check everything before any output.
+  model::Composition acid;
+  acid.weak_acid = FlagConcentration("--weak-acid", args.weak_acid);
+  acid.strong_acid = FlagConcentration("--strong-acid", args.strong_acid);
+  acid.salt = FlagConcentration("--salt", args.salt);
+  const double dg = FlagNumber("--dg", args.dg);
+  const double temperature = FlagNumber("--temperature", args.temperature);
+  if (!(temperature > 0.0)) {
+    throw InputError("--temperature: \"" + args.temperature +
+                     "\" is not a temperature; it must be > 0 K (absolute)");
+  }
+  if (!args.allow_extrapolation && !model::InsideWaterFitRange(temperature)) {
+    throw InputError("--temperature: " + FormatDouble(temperature) +
+                     " K is outside 273-333 K, the range Kw(T) was fitted on [W89 App. A]; "
+                     "pass --allow-extrapolation to use it anyway");
+  }
+  if (!std::isfinite(model::DissociationConstant(dg, temperature))) {
+    throw InputError("--dg: " + FormatDouble(dg) +
+                     " cal/mol makes Ka = exp(-dG/(R T)) overflow at " + FormatDouble(temperature) +
+                     " K");
+  }
+  const double kw = model::WaterIonProduct(temperature);
+  if (!(kw > 0.0) || !std::isfinite(kw)) {
+    throw InputError("--temperature: Kw(T) is not a positive finite number at " +
+                     FormatDouble(temperature) + " K [W89 App. A]");
+  }
+  model::TitrationOptions options;
+  options.base_min = FlagConcentration("--base-min", args.base_min);
+  options.base_max = FlagConcentration("--base-max", args.base_max);
+  if (!(options.base_max > options.base_min)) {
+    throw InputError("--base-max: " + FormatDouble(options.base_max) +
+                     " mol/L must be above --base-min (" + FormatDouble(options.base_min) +
+                     " mol/L)");
+  }
+  options.points = FlagPoints(args.points);
+
+  const std::vector<model::TitrationPoint> curve =
+      model::TitrationCurve(acid, dg, temperature, options);
+  const double ph_zero_base = model::SolveSpeciation(acid, dg, temperature).ph;
+  const std::optional<double> base_at_7 = BaseAtPh(curve, kSummaryPh);
+
+  const auto write_csv = [&curve](std::ostream& out) {
+    WriteCsvRow(out, {"base_mol_per_l", "ph", "gain"});
+    for (const model::TitrationPoint& p : curve) {
+      WriteCsvRow(out, {FormatDouble(p.base), FormatDouble(p.ph), FormatDouble(p.gain)});
+    }
+  };
+  const std::string range_text =
+      "base " + Sig(options.base_min, 6) + " to " + Sig(options.base_max, 6) + " mol/L";
+  const std::string ph7_text = base_at_7
+                                   ? Sig(*base_at_7, 6) + " mol/L"
+                                   : "not reached (pH " + Sig(curve.front().ph, 5) + " to " +
+                                         Sig(curve.back().ph, 5) + " over " + range_text + ")";
+
+  if (args.out_path.empty() || args.out_path == "-") {
+    write_csv(std::cout);
+    std::cout.flush();
+    if (!std::cout) throw std::runtime_error("writing the CSV to standard output failed");
+    std::cerr << "pmbc titrate: pH " << Sig(ph_zero_base, 5)
+              << " at zero base; base at pH 7: " << ph7_text << (base_at_7 ? " (interpolated)" : "")
+              << "\n";
+    return kExitOk;
+  }
+
+  WriteFileAtomically(args.out_path, write_csv);
+  const model::TitrationPoint* steepest = &curve.front();
+  for (const model::TitrationPoint& p : curve) {
+    if (p.gain > steepest->gain) steepest = &p;
+  }
+  std::cout << "pmbc titrate: " << curve.size() << " points, " << range_text << ", written to "
+            << args.out_path << "\n"
+            << "  wastewater:         weak acid " << Sig(acid.weak_acid, 6) << ", strong acid "
+            << Sig(acid.strong_acid, 6) << ", salt " << Sig(acid.salt, 6) << " mol/L; dG "
+            << Sig(dg, 6) << " cal/mol; T " << Sig(temperature, 6) << " K\n"
+            << "  pH at zero base:    " << Sig(ph_zero_base, 5) << "\n"
+            << "  base at pH 7:       " << ph7_text
+            << (base_at_7 ? " (linear interpolation between points)" : "") << "\n"
+            << "  largest gain:       " << Sig(steepest->gain, 4) << " pH per mol/L at base "
+            << Sig(steepest->base, 6) << " mol/L (pH " << Sig(steepest->ph, 4) << ")\n";
+  return kExitOk;
+}
+
+}  // namespace
 
 void AddTitrateCommand(CLI::App& app, CommandAction& action) {
-  auto* sub = app.add_subcommand("titrate", "TODO");
-  sub->callback([&action] { action = [] { return 1; }; });
+  auto args = std::make_shared<TitrateArgs>();
+  auto* sub = app.add_subcommand(
+      "titrate", "Titration curve of a wastewater with strong base, and the gain dpH/d(base)");
+  sub->footer(
+      "Defaults: the thesis's base wastewater (SPEC 1.5). CSV columns: base_mol_per_l "
+      "[mol/L], ph, gain [pH per mol/L] [W89 Fig. 2.3].\n"
+      "With --out FILE, a summary goes to standard output; without it, the CSV alone goes "
+      "to standard output and a one-line summary to standard error.\n"
+      "Exit codes: 0 ok, 1 numerical failure, 2 usage or input error (no file written).\n"
+      "See docs/cli.md.");
+  sub->add_option("--weak-acid", args->weak_acid, "Weak acid HW, beta [mol/L]")
+      ->capture_default_str()
+      ->type_name("MOL_PER_L");
+  sub->add_option("--strong-acid", args->strong_acid, "Strong acid HS, alpha [mol/L]")
+      ->capture_default_str()
+      ->type_name("MOL_PER_L");
+  sub->add_option("--salt", args->salt, "Common-ion salt MW, gamma [mol/L]")
+      ->capture_default_str()
+      ->type_name("MOL_PER_L");
+  sub->add_option("--dg", args->dg, "Weak-acid Gibbs energy of dissociation dG [cal/mol]")
+      ->capture_default_str()
+      ->type_name("CAL_PER_MOL");
+  sub->add_option("--temperature", args->temperature, "Temperature T [K], 273-333 K")
+      ->capture_default_str()
+      ->type_name("K");
+  sub->add_option("--base-min", args->base_min, "First base concentration eps [mol/L]")
+      ->capture_default_str()
+      ->type_name("MOL_PER_L");
+  sub->add_option("--base-max", args->base_max, "Last base concentration eps [mol/L]")
+      ->capture_default_str()
+      ->type_name("MOL_PER_L");
+  sub->add_option("--points", args->points, "Number of points, evenly spaced in base, 2 to 1000000")
+      ->capture_default_str()
+      ->type_name("N");
+  sub->add_option("--out",
+                  args->out_path,
+                  "Output CSV file (written whole or not at all); default or '-': standard "
+                  "output, with the summary on standard error")
+      ->type_name("FILE");
+  sub->add_flag("--allow-extrapolation",
+                args->allow_extrapolation,
+                "Accept temperatures outside 273-333 K, the range Kw(T) was fitted on "
+                "[W89 App. A]");
+  sub->callback([&action, args] { action = [args] { return RunTitrate(*args); }; });
 }
 
 }  // namespace pmbc::app
