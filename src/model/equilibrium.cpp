@@ -1,6 +1,8 @@
 #include "model/equilibrium.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -62,27 +64,39 @@ SpeciationResult SolveSpeciationK(const Composition& c,
 
   SpeciationResult result;
   result.status = SpeciationStatus::kMaxIterations;
+  constexpr double kMachineEpsilon = std::numeric_limits<double>::epsilon();
   for (int it = 1; it <= options.max_iterations; ++it) {
     result.iterations = it;
     const double h = std::pow(10.0, -p);
     const double f = ChargeBalance(c, ka, kw, h);
-    if (f == 0.0) {
-      result.status = SpeciationStatus::kConverged;
-      break;
-    }
     // F increases with h, so it decreases with p.
     if (f > 0.0) {
       p_lo = p;
-    } else {
+    } else if (f < 0.0) {
       p_hi = p;
     }
     // Newton in p: dF/dp = dF/dh * dh/dp = -ln(10) h dF/dh.
     const double dfdp = -kLn10 * h * ChargeBalanceSlope(c, ka, kw, h);
-    double p_next = p - f / dfdp;
+    const double newton_step = -f / dfdp;
+    // |F| below the rounding error of its own evaluation: its sign and the Newton step are
+    // noise, so iterating on would only let p drift (unbuffered mixtures near pH 7 did so
+    // until max_iterations). The error bound of F counts each term once:
+    //   |h + eps| + |alpha + Kw/h| + (Ka beta + h gamma) / (Ka + h).
+    const double f_noise = 4.0 * kMachineEpsilon *
+                           (h + c.base + c.strong_acid + kw / h +
+                            (ka * c.weak_acid + h * c.salt) / (ka + h));
+    // A converged Newton step is applied before stopping, even when rounding puts p + step
+    // on the bracket's end (p already equals that end after the update above): the
+    // bracket is then only clamped, never used to replace the step by a bisection.
+    if (f == 0.0 || std::abs(f) <= f_noise || std::abs(newton_step) <= options.ph_tolerance) {
+      p = std::clamp(p + newton_step, p_lo, p_hi);
+      result.status = SpeciationStatus::kConverged;
+      break;
+    }
+    double p_next = p + newton_step;
     if (!(p_next > p_lo && p_next < p_hi)) p_next = 0.5 * (p_lo + p_hi);  // bisect
-    const double step = std::abs(p_next - p);
     p = p_next;
-    if (step <= options.ph_tolerance || p_hi - p_lo <= 4.0 * std::numeric_limits<double>::epsilon()) {
+    if (p_hi - p_lo <= 4.0 * kMachineEpsilon * std::max(1.0, std::abs(p))) {
       result.status = SpeciationStatus::kConverged;
       break;
     }
@@ -91,7 +105,17 @@ SpeciationResult SolveSpeciationK(const Composition& c,
   result.ph = p;
   result.hydrogen = std::pow(10.0, -p);
   result.x = DissociatedWeakAcid(c, ka, result.hydrogen);
-  result.delta = kw / result.hydrogen - c.base;
+  // delta has two closed forms at the root: Kw/h - eps (from f2) and h - alpha - x (from
+  // [H+] = alpha + x + delta). Each cancels digits of its own terms, so use the one whose
+  // terms are smaller: Kw/h - eps in acid (its error ~u eps), h - alpha - x in base (where
+  // Kw/h - eps would cancel two numbers near eps, ~0.1, into a delta of ~1e-5 and leave f1
+  // and f2 of the returned (x, delta) off by up to ~1e-10 of their terms).
+  const double h = result.hydrogen;
+  if (h + c.strong_acid + std::abs(result.x) < kw / h + c.base) {
+    result.delta = h - c.strong_acid - result.x;
+  } else {
+    result.delta = kw / h - c.base;
+  }
   return result;
 }
 

@@ -12,7 +12,9 @@
 // and the charge balance F(h) = h + eps - alpha - Kw/h - x(h) = 0 has exactly one
 // positive root (dF/dh >= 1). It is solved in p = pH by Newton's method safeguarded by
 // a bracket that always holds the root, so the solver cannot land on a false root with
-// [H+] < 0, and [H+] is never formed as alpha + x + delta (which cancels digits).
+// [H+] < 0, and [H+] is never formed as alpha + x + delta (which cancels digits). It stops
+// when the Newton step is below ph_tolerance or |F| is below the rounding error of its own
+// evaluation (beyond that the step is noise and p would only drift).
 #pragma once
 
 #include <limits>
@@ -23,7 +25,8 @@ namespace pmbc::model {
 
 //! How a speciation ended.
 enum class SpeciationStatus {
-  kConverged,      //!< the pH bracket collapsed or the Newton step fell below tolerance
+  kConverged,      //!< the bracket collapsed, the Newton step fell below tolerance, or |F| fell
+                   //!< to the rounding error of its evaluation
   kMaxIterations,  //!< the iteration cap was reached (never seen in the tests)
 };
 

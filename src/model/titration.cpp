@@ -22,6 +22,14 @@ std::vector<TitrationPoint> TitrationCurve(const Composition& acid,
     throw std::invalid_argument(
         "TitrationCurve: need 0 <= base_min < base_max [mol/L], both finite");
   }
+  // As SolveSpeciation checks them: without this a temperature of 0 K or below gave Ka and
+  // Kw that pass SolveSpeciationK's checks (Ka = 0 or > 1, Kw ~ 1e-92) and a silent curve.
+  if (!std::isfinite(dg_cal_per_mol)) {
+    throw std::invalid_argument("TitrationCurve: dG [cal/mol] must be finite");
+  }
+  if (!(temperature_k > 0.0) || !std::isfinite(temperature_k)) {
+    throw std::invalid_argument("TitrationCurve: temperature [K] must be finite and positive");
+  }
   const double ka = DissociationConstant(dg_cal_per_mol, temperature_k);
   const double kw = WaterIonProduct(temperature_k);
   std::vector<TitrationPoint> curve;

@@ -25,7 +25,8 @@ struct TitrationOptions {
 
 //! Titrates `acid` (its `base` field is ignored) with strong base at dG [cal/mol] and
 //! T [K], without dilution: eps is the base concentration in the mixture.
-//! Throws std::invalid_argument on a bad range or point count.
+//! Throws std::invalid_argument on a bad range or point count, a non-finite dG, a
+//! non-positive or non-finite T, or a negative or non-finite concentration.
 [[nodiscard]] std::vector<TitrationPoint> TitrationCurve(const Composition& acid,
                                                          double dg_cal_per_mol,
                                                          double temperature_k,
