@@ -4,11 +4,14 @@ add_library(pmbc_app
   cmd_speciate.cpp
   cmd_titrate.cpp
   cmd_run.cpp
+  cmd_scenario_keys.cpp
   run_config.cpp
+  scenario.cpp
 )
 target_include_directories(pmbc_app PUBLIC ${PROJECT_SOURCE_DIR}/app ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(pmbc_app PUBLIC pmbc_control pmbc_estimation pmbc_model CLI11::CLI11
-                                      nlohmann_json::nlohmann_json)
+                                      nlohmann_json::nlohmann_json
+                                      tomlplusplus::tomlplusplus)
 target_compile_definitions(pmbc_app PUBLIC PMBC_VERSION="${PROJECT_VERSION}")
 
 add_executable(pmbc main.cpp)

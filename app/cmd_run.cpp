@@ -82,13 +82,15 @@ void AddRunCommand(CLI::App& app, CommandAction& action) {
   sub->add_option("--out", cfg->csv_path, "CSV of every pass (columns: docs/cli.md)");
   sub->add_option("--summary", cfg->summary_path, "JSON summary of the run");
   sub->add_flag("--timing", cfg->timing, "add the wall-clock time to the summary (not reproducible)");
-  sub->callback([cfg, &action] {
+  sub->callback([cfg, sub, &action] {
+    RecordGivenFlags(*sub, *cfg);
     action = [cfg] {
       const RunSetup setup = MakeRunSetup(*cfg);
-      std::unique_ptr<model::RandomStream> rng = model::MakeRandomStream(setup.rng, cfg->seed);
+      std::unique_ptr<model::RandomStream> rng =
+          model::MakeRandomStream(setup.scenario.rng, setup.scenario.seed);
       std::string csv;
       if (!cfg->csv_path.empty()) {
-        const int passes = control::PassCount(setup.options);
+        const int passes = control::PassCount(setup.options());
         csv.reserve(static_cast<std::size_t>(passes) * 480);
         bool first = true;
         for (const char* c : kColumns) {
@@ -101,7 +103,7 @@ void AddRunCommand(CLI::App& app, CommandAction& action) {
       const auto start = std::chrono::steady_clock::now();
       control::PassObserver observer;
       if (!cfg->csv_path.empty()) observer = [&csv](const control::PassRecord& r) { AppendRow(csv, r); };
-      const control::ClosedLoopSummary s = control::RunClosedLoop(setup.options, *rng, observer);
+      const control::ClosedLoopSummary s = control::RunClosedLoop(setup.options(), *rng, observer);
       const double wall_s =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
@@ -114,8 +116,10 @@ void AddRunCommand(CLI::App& app, CommandAction& action) {
         const std::string text = j.dump(2) + "\n";
         WriteFileAtomically(cfg->summary_path, [&text](std::ostream& os) { os << text; });
       }
-      std::cout << "pmbc run: scenario " << cfg->scenario << ", engine " << cfg->engine << ", seed "
-                << cfg->seed << " (" << cfg->rng << "), split " << cfg->split_mode << ": IAE "
+      const Scenario& sc = setup.scenario;
+      std::cout << "pmbc run: scenario " << sc.name << ", engine " << model::ToString(sc.options.engine)
+                << ", controller " << control::ToString(sc.options.controller_kind) << ", seed "
+                << sc.seed << " (" << model::ToString(sc.rng) << "): IAE "
                 << FormatDouble(std::round(s.iae * 10.0) / 10.0) << " (200 s to end), "
                 << s.parameterization_episodes << " parameterization episodes, "
                 << s.adaptpar_calls << " AdaptPar calls\n";

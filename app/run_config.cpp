@@ -83,75 +83,114 @@ void AddRunConfigOptions(CLI::App& sub, RunConfig& c) {
   sub.add_option("--split-filter", c.split_filter,
                  "computed split filter: split = f split + (1-f) splitn (code 0.6; text 0.99)")
       ->capture_default_str();
+  sub.add_option("--controller", c.controller, "pmbc (the thesis's GMC supervisor) or pi (baseline)")
+      ->capture_default_str();
+  sub.add_option("--trigger", c.trigger, "parameterization trigger: 1 (every steady instant) or 2")
+      ->capture_default_str();
+  sub.add_flag("--blender", c.blender, "add the finishing blender of section 6.4 after mixer 2");
+}
+
+void RecordGivenFlags(const CLI::App& sub, RunConfig& cfg) {
+  for (const CLI::Option* o : sub.get_options()) {
+    if (o->count() > 0) cfg.given.insert("--" + o->get_single_name());
+  }
 }
 
 RunSetup MakeRunSetup(const RunConfig& c) {
-  RunSetup s;
-  control::ClosedLoopOptions& o = s.options;
-  if (c.scenario == "regulatory") {
-    o.influent = model::RegulatorySchedule();
-  } else if (c.scenario == "step") {
-    o.influent = model::StepSchedule();
-  } else if (c.scenario == "ramp") {
-    try {
-      o.influent = model::RampSchedule(model::ParseRampReading(c.ramp_reading));
-    } catch (const std::invalid_argument& e) {
-      throw InputError(std::string("--ramp-reading: ") + e.what());
-    }
-  } else {
-    throw InputError("--scenario '" + c.scenario + "' is not a built-in scenario; choose regulatory, step or ramp");
-  }
+  RunSetup setup;
+  Scenario& sc = setup.scenario;
+  sc = IsBuiltinScenario(c.scenario) ? BuiltinScenario(c.scenario) : LoadScenarioFile(c.scenario);
+  control::ClosedLoopOptions& o = sc.options;
+  control::SupervisorOptions& k = o.controller;
+  auto given = [&c](const char* flag) { return c.given.count(flag) > 0; };
   try {
-    o.engine = model::ParseEngineKind(c.engine);
-    s.rng = model::ParseRandomKind(c.rng);
-    o.controller.split.mode = control::ParseSplitMode(c.split_mode);
+    if (given("--engine")) o.engine = model::ParseEngineKind(c.engine);
+    if (given("--rng")) sc.rng = model::ParseRandomKind(c.rng);
+    if (given("--split")) k.split.mode = control::ParseSplitMode(c.split_mode);
+    if (given("--controller")) o.controller_kind = control::ParseControllerKind(c.controller);
   } catch (const std::invalid_argument& e) {
-    throw InputError(std::string("--engine/--rng/--split: ") + e.what());
+    throw InputError(e.what());
   }
-  if (c.seed < 0) throw InputError("--seed " + std::to_string(c.seed) + " must be >= 0");
-  if (s.rng == model::RandomKind::kQBasic && c.seed > 9007199254740992LL) {
-    throw InputError("--seed: RANDOMIZE takes a double; use a seed below 2^53");
+  if (given("--seed")) {
+    if (c.seed < 0) throw InputError("--seed " + std::to_string(c.seed) + " must be >= 0");
+    if (c.seed > 9007199254740992LL) throw InputError("--seed must be below 2^53");
+    sc.seed = c.seed;
   }
-  RequireRange(c.fixed_split, 0.0, 1.0, "--fixed-split", "");
-  RequireRange(c.initial_split, 0.0, 1.0, "--initial-split", "");
-  RequireRange(c.setpoint, 0.0, 14.0, "--setpoint", "pH");
-  RequireRange(c.mid_target, 0.0, 14.0, "--mid-target", "pH");
-  RequireRange(c.k2, -1.0, 1.0, "--k2", "1/s");
-  RequireRange(c.duration_s, 0.4, 1.0e6, "--duration", "s");
-  RequireRange(c.sv_threshold, 0.0, 14.0, "--sv-threshold", "pH");
-  RequireRange(c.split_filter, 0.0, 1.0, "--split-filter", "");
-  if (c.fixed_split == 0.0) throw InputError("--fixed-split must be > 0");
-  o.controller.split.fixed = c.fixed_split;
-  o.controller.split.initial = c.initial_split;
-  o.controller.split.mid_target_ph = c.mid_target;
-  o.controller.split.filter = c.split_filter;
-  o.controller.estimator.weights = ParseWeights(c.weights);
-  o.controller.gmc.k2_base = c.k2;
-  o.controller.setpoint_ph = c.setpoint;
-  o.controller.trigger.sv_threshold = c.sv_threshold;
-  o.controller.ratio_between_instants = c.ratio_between_instants;
-  if (c.ssinv_denominator == "listing") {
-    o.controller.ssinv_denominator = estimation::SsinvDenominator::kListing;
-  } else if (c.ssinv_denominator == "correct") {
-    o.controller.ssinv_denominator = estimation::SsinvDenominator::kCorrect;
-  } else {
-    throw InputError("--ssinv-denominator '" + c.ssinv_denominator + "'; choose listing or correct");
+  if (given("--ramp-reading")) {
+    if (o.influent.profile != model::InfluentProfile::kRamp) {
+      throw InputError("--ramp-reading applies only to a ramp scenario");
+    }
+    SetRampReading(sc, c.ramp_reading);
   }
-  o.duration_s = c.duration_s;
+  if (given("--fixed-split")) {
+    RequireRange(c.fixed_split, 1e-9, 1.0, "--fixed-split", "");
+    k.split.fixed = c.fixed_split;
+  }
+  if (given("--initial-split")) {
+    RequireRange(c.initial_split, 1e-9, 1.0, "--initial-split", "");
+    k.split.initial = c.initial_split;
+  }
+  if (given("--setpoint")) {
+    RequireRange(c.setpoint, 0.0, 14.0, "--setpoint", "pH");
+    k.setpoint_ph = c.setpoint;
+  }
+  if (given("--mid-target")) {
+    RequireRange(c.mid_target, 0.0, 14.0, "--mid-target", "pH");
+    k.split.mid_target_ph = c.mid_target;
+  }
+  if (given("--k2")) {
+    RequireRange(c.k2, -1.0, 1.0, "--k2", "1/s");
+    k.gmc.k2_base = c.k2;
+  }
+  if (given("--duration")) {
+    RequireRange(c.duration_s, 0.4, 1.0e6, "--duration", "s");
+    o.duration_s = c.duration_s;
+  }
+  if (given("--sv-threshold")) {
+    RequireRange(c.sv_threshold, 0.0, 14.0, "--sv-threshold", "pH");
+    k.trigger.sv_threshold = c.sv_threshold;
+  }
+  if (given("--split-filter")) {
+    RequireRange(c.split_filter, 0.0, 1.0, "--split-filter", "");
+    k.split.filter = c.split_filter;
+  }
+  if (given("--weights")) k.estimator.weights = ParseWeights(c.weights);
+  if (given("--ratio-between-instants")) k.ratio_between_instants = c.ratio_between_instants;
+  if (given("--blender")) o.plant.blender = c.blender;
+  if (given("--trigger")) {
+    if (c.trigger != 1 && c.trigger != 2) {
+      throw InputError("--trigger " + std::to_string(c.trigger) + ": choose 1 or 2");
+    }
+    k.trigger.kind = c.trigger == 1 ? control::TriggerKind::kEverySteadyInstant
+                                    : control::TriggerKind::kOncePerSteadyState;
+  }
+  if (given("--ssinv-denominator")) {
+    if (c.ssinv_denominator == "listing") {
+      k.ssinv_denominator = estimation::SsinvDenominator::kListing;
+    } else if (c.ssinv_denominator == "correct") {
+      k.ssinv_denominator = estimation::SsinvDenominator::kCorrect;
+    } else {
+      throw InputError("--ssinv-denominator '" + c.ssinv_denominator + "'; choose listing or correct");
+    }
+  }
+  FinishScenario(sc);
   if (auto err = control::Validate(o)) throw InputError(*err);
-  return s;
+  return setup;
 }
 
 nlohmann::ordered_json SummaryJson(const RunConfig& c,
                                    const RunSetup& setup,
                                    const control::ClosedLoopSummary& s) {
+  const Scenario& sc = setup.scenario;
   nlohmann::ordered_json j;
   j["pmbc_version"] = PMBC_VERSION;
   j["status"] = "ok";
-  j["scenario"] = c.scenario;
-  j["engine"] = c.engine;
-  j["seed"] = c.seed;
-  j["rng"] = model::ToString(setup.rng);
+  j["scenario"] = sc.name;
+  j["scenario_source"] = c.scenario;
+  j["engine"] = model::ToString(sc.options.engine);
+  j["controller"] = control::ToString(sc.options.controller_kind);
+  j["seed"] = sc.seed;
+  j["rng"] = model::ToString(sc.rng);
   j["iae"] = s.iae;
   j["iae_0_1700"] = s.iae_0_1700;
   j["iae_true"] = s.iae_true;
@@ -164,6 +203,11 @@ nlohmann::ordered_json SummaryJson(const RunConfig& c,
   j["base_used_mol"] = s.base_used_mol;
   j["time_outside_setpoint_0_5_s"] = s.time_outside_half_s;
   j["time_outside_setpoint_1_s"] = s.time_outside_one_s;
+  if (sc.options.plant.blender) {
+    j["blender"] = {{"iae_true", s.blend_iae_true},
+                    {"time_outside_setpoint_0_5_s", s.blend_time_outside_half_s},
+                    {"time_outside_setpoint_1_s", s.blend_time_outside_one_s}};
+  }
   j["samples_temperature_outside_273_333_k"] = s.samples_temperature_outside_fit;
   j["influent_concentration_clips"] = s.influent_clips;
   j["engine_counters"] = {{"steps", s.engine.steps},
@@ -171,35 +215,18 @@ nlohmann::ordered_json SummaryJson(const RunConfig& c,
                           {"newton_singular_restarts", s.engine.singular_restarts},
                           {"newton_negative_restarts", s.engine.negative_restarts},
                           {"newton_not_converged", s.engine.not_converged}};
-  const control::SupervisorOptions& k = setup.options.controller;
-  j["settings"] = {
-      {"split", control::ToString(k.split.mode)},
-      {"fixed_split", k.split.fixed},
-      {"initial_split", k.split.initial},
-      {"split_filter", k.split.filter},
-      {"mid_target_ph", k.split.mid_target_ph},
-      {"weights", k.estimator.weights},
-      {"k1_base", k.gmc.k1_base},
-      {"k1_slope", k.gmc.k1_slope},
-      {"k2_base", k.gmc.k2_base},
-      {"k2_slope", k.gmc.k2_slope},
-      {"setpoint_ph", k.setpoint_ph},
-      {"trigger", 1},
-      {"sv_threshold", k.trigger.sv_threshold},
-      {"setpoint_change_threshold_lpm", k.trigger.setpoint_change_threshold_lpm},
-      {"ssinv_denominator", c.ssinv_denominator},
-      {"ratio_between_instants", k.ratio_between_instants},
-      {"ramp_reading", c.scenario == "ramp" ? c.ramp_reading : "n/a"},
-      {"duration_s", setup.options.duration_s},
-      {"dt_s", setup.options.plant.dt_s},
-      {"iae_start_s", setup.options.iae_start_s},
-      {"plant_mixer_volume_l", setup.options.plant.mixer_volume_l},
-      {"plant_base_concentration_mol_per_l", setup.options.plant.base_concentration},
-      {"controller_mixer_volume_l", k.base_balance.mixer_volume_l},
-      {"controller_base_concentration_mol_per_l", k.base_balance.base_concentration},
-      {"ph_lag", setup.options.instruments.ph_lag},
-      {"flow_lag", setup.options.instruments.flow_lag},
-      {"ph_noise_sd", setup.options.instruments.ph_noise_sd}};
+  if (s.pi_tuning) {
+    nlohmann::ordered_json pi;
+    if (s.pi_model) {
+      pi["fopdt_gain_ph_per_lpm"] = s.pi_model->gain;
+      pi["fopdt_tau_s"] = s.pi_model->tau_s;
+      pi["fopdt_theta_s"] = s.pi_model->theta_s;
+    }
+    pi["kc_lpm_per_ph"] = s.pi_tuning->kc;
+    pi["ti_s"] = s.pi_tuning->ti_s;
+    j["pi"] = pi;
+  }
+  j["settings"] = ScenarioSettings(sc);
   return j;
 }
 

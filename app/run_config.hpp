@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <set>
 #include <string>
 
 #include <CLI/CLI.hpp>
@@ -10,12 +11,15 @@
 
 #include "control/closed_loop.hpp"
 #include "model/random.hpp"
+#include "scenario.hpp"
 
 namespace pmbc::app {
 
-//! Settings of a run as given (strings parsed in MakeRunSetup, with errors naming the flag).
+//! Settings of a run as given on the command line (strings parsed in MakeRunSetup, with
+//! errors naming the flag). A scenario (built-in or file) sets everything first; the flags
+//! in `given` then override it.
 struct RunConfig {
-  std::string scenario = "step";      //!< regulatory | step | ramp
+  std::string scenario = "step";      //!< regulatory | step | ramp | FILE.toml
   std::string engine = "thesis";      //!< thesis
   std::int64_t seed = 747;            //!< RANDOMIZE (747)
   std::string rng = "qbasic";         //!< qbasic | pcg64
@@ -32,6 +36,10 @@ struct RunConfig {
   std::string ssinv_denominator = "listing";  //!< listing | correct
   double sv_threshold = static_cast<double>(0.175f);
   double split_filter = 0.6;
+  std::string controller = "pmbc";    //!< pmbc | pi
+  int trigger = 1;                    //!< 1 | 2
+  bool blender = false;
+  std::set<std::string> given;        //!< long names of the flags given (e.g. "--k2")
   std::string csv_path;
   std::string summary_path;
   bool timing = false;
@@ -39,12 +47,15 @@ struct RunConfig {
 
 //! The parsed run.
 struct RunSetup {
-  control::ClosedLoopOptions options;
-  model::RandomKind rng = model::RandomKind::kQBasic;
+  Scenario scenario;
+  const control::ClosedLoopOptions& options() const { return scenario.options; }
 };
 
 //! Registers the run's flags (all but the output paths) on `sub`.
 void AddRunConfigOptions(CLI::App& sub, RunConfig& cfg);
+
+//! Records in cfg.given which of the run's flags were given on `sub` (call after parsing).
+void RecordGivenFlags(const CLI::App& sub, RunConfig& cfg);
 
 //! Checks every setting and builds the run; throws InputError naming the flag.
 RunSetup MakeRunSetup(const RunConfig& cfg);

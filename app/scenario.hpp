@@ -1,0 +1,52 @@
+// Scenarios: every setting of a closed-loop run, built in (regulatory, step, ramp) or read
+// from a TOML file (scenarios/*.toml). Every key of a file is declared once, with its unit,
+// default and source; docs/scenarios.md is generated from that declaration
+// (`pmbc scenario-keys`), so the documentation cannot drift from the reader.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "control/closed_loop.hpp"
+#include "model/random.hpp"
+
+namespace pmbc::app {
+
+//! Everything a run needs: the closed loop's options and the run-level settings.
+struct Scenario {
+  std::string name = "step";
+  control::ClosedLoopOptions options;
+  std::int64_t seed = 747;
+  model::RandomKind rng = model::RandomKind::kQBasic;
+  std::string ramp_reading = "table";  //!< only meaningful for a ramp profile
+};
+
+//! True when `name` is a built-in scenario (regulatory, step, ramp).
+bool IsBuiltinScenario(const std::string& name);
+
+//! The built-in scenario `name` with the thesis's values. Throws InputError for other names.
+Scenario BuiltinScenario(const std::string& name);
+
+//! Reads a scenario file. Unset keys keep the thesis's values. Throws InputError naming the
+//! file, line, column and key for malformed TOML, an unknown section or key, a wrong type,
+//! an out-of-range value or a value not among the choices.
+Scenario LoadScenarioFile(const std::string& path);
+
+//! Parses TOML text as a scenario; `source` names it in errors.
+Scenario ParseScenario(const std::string& text, const std::string& source);
+
+//! Every setting of `s`, as {section: {key: value}}: the summary's "settings".
+nlohmann::ordered_json ScenarioSettings(const Scenario& s);
+
+//! Markdown reference of every key: section, key, type, unit, default, range, source.
+std::string ScenarioKeysMarkdown();
+
+//! Applies the ramp reading `reading` ("table", "text", "table-ocr") to a ramp scenario.
+void SetRampReading(Scenario& s, const std::string& reading);
+
+//! Final consistency (PI shares the set point and split of the file); call after edits.
+void FinishScenario(Scenario& s);
+
+}  // namespace pmbc::app
