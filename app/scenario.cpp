@@ -671,6 +671,33 @@ Scenario ParseScenario(const std::string& text, const std::string& source) {
   return s;
 }
 
+void SetScenarioKey(Scenario& s, const std::string& dotted_key, const std::string& toml_value,
+                    const std::string& where) {
+  const auto dot = dotted_key.find('.');
+  const Key* key = dot == std::string::npos
+                       ? nullptr
+                       : FindKey(dotted_key.substr(0, dot), dotted_key.substr(dot + 1));
+  if (!key) {
+    throw InputError(where + ": unknown scenario key '" + dotted_key +
+                     "'; write it as section.key, e.g. controller.k2_base (docs/scenarios.md)");
+  }
+  toml::table t;
+  try {
+    t = toml::parse("v = " + toml_value, where);
+  } catch (const toml::parse_error& e) {
+    throw InputError(where + ": key '" + dotted_key + "': '" + toml_value +
+                     "' is not a TOML value: " + std::string(e.description()));
+  }
+  const Value v = ReadValue(*key, *t.get("v"), where);
+  try {
+    Rethrowing([&] { key->set(s, v); });
+  } catch (const InputError& err) {
+    const std::string msg = err.what();
+    if (msg.rfind(where, 0) == 0) throw;
+    throw InputError(where + ": key '" + dotted_key + "': " + msg);
+  }
+}
+
 Scenario LoadScenarioFile(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) {

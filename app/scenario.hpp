@@ -37,6 +37,12 @@ Scenario LoadScenarioFile(const std::string& path);
 //! Parses TOML text as a scenario; `source` names it in errors.
 Scenario ParseScenario(const std::string& text, const std::string& source);
 
+//! Sets one key, named "section.key", from a TOML value written as text ("0.04", "\"ramp\"",
+//! "[0.1, 0.4, 0.5]", "true"), with the same checks as a file; `where` names the source in
+//! errors (e.g. "study.toml:12:3"). Throws InputError. Call FinishScenario afterwards.
+void SetScenarioKey(Scenario& s, const std::string& dotted_key, const std::string& toml_value,
+                    const std::string& where);
+
 //! Every setting of `s`, as {section: {key: value}}: the summary's "settings".
 nlohmann::ordered_json ScenarioSettings(const Scenario& s);
 

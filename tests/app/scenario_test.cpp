@@ -158,6 +158,25 @@ TEST(ScenarioReader, SetsNestedValuesAndKeepsDefaultsElsewhere) {
   EXPECT_EQ(s.name, "ok");
 }
 
+TEST(ScenarioReader, SetScenarioKeyChecksLikeAFile) {
+  Scenario s = BuiltinScenario("step");
+  SetScenarioKey(s, "controller.k2_base", "0.04", "study.toml:3:1");
+  SetScenarioKey(s, "estimator.weights", "[0.1, 0.4, 0.5]", "study.toml:4:1");
+  EXPECT_EQ(s.options.controller.gmc.k2_base, 0.04);
+  EXPECT_EQ(s.options.controller.estimator.weights[1], 0.4);
+  auto error = [&s](const std::string& key, const std::string& value) {
+    try {
+      SetScenarioKey(s, key, value, "study.toml:9:2");
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_TRUE(Contains(error("controller.k3", "1"), "study.toml:9:2: unknown scenario key 'controller.k3'"));
+  EXPECT_TRUE(Contains(error("plant.mixer_volume_l", "-1"), "is outside"));
+  EXPECT_TRUE(Contains(error("split.mode", "fixed"), "not a TOML value"));
+}
+
 TEST(ScenarioCli, BadFileExitsTwoNamingTheKeyAndWritesNothing) {
   cli_test::ScratchDir dir;
   cli_test::WriteText(dir / "bad.toml", "[valve]\nkc = \"twenty\"\n");
