@@ -82,8 +82,7 @@ void AddRunCommand(CLI::App& app, CommandAction& action) {
   sub->add_option("--out", cfg->csv_path, "CSV of every pass (columns: docs/cli.md)");
   sub->add_option("--summary", cfg->summary_path, "JSON summary of the run");
   sub->add_flag("--timing", cfg->timing, "add the wall-clock time to the summary (not reproducible)");
-  sub->callback([cfg, sub, &action] {
-    RecordGivenFlags(*sub, *cfg);
+  sub->callback([cfg, &action] {
     action = [cfg] {
       const RunSetup setup = MakeRunSetup(*cfg);
       std::unique_ptr<model::RandomStream> rng =

@@ -1,8 +1,8 @@
 // The settings of one closed-loop run as the command line gives them, and their checked
-// translation into ClosedLoopOptions. Shared by `pmbc run` and later batch commands.
+// translation into a Scenario. Shared by `pmbc run` and later batch commands.
 #pragma once
 
-#include <cstdint>
+#include <map>
 #include <set>
 #include <string>
 
@@ -10,36 +10,28 @@
 #include <nlohmann/json.hpp>
 
 #include "control/closed_loop.hpp"
-#include "model/random.hpp"
 #include "scenario.hpp"
 
 namespace pmbc::app {
 
-//! Settings of a run as given on the command line (strings parsed in MakeRunSetup, with
-//! errors naming the flag). A scenario (built-in or file) sets everything first; the flags
-//! in `given` then override it.
+//! A flag of `pmbc run` that overrides one scenario key (docs/cli.md).
+struct RunFlag {
+  const char* flag;  //!< e.g. "--k2"
+  const char* key;   //!< the scenario key it sets, e.g. "controller.k2_base"
+  const char* help;
+  bool is_switch;    //!< a flag without a value (sets the key to true)
+};
+
+//! Every flag of `pmbc run` that sets a scenario key, in the order they are applied.
+const std::vector<RunFlag>& RunFlags();
+
+//! Settings of a run as given on the command line. A scenario (built-in or file) sets
+//! everything first; the flags given then override its keys, with the file's checks.
 struct RunConfig {
-  std::string scenario = "step";      //!< regulatory | step | ramp | FILE.toml
-  std::string engine = "thesis";      //!< thesis
-  std::int64_t seed = 747;            //!< RANDOMIZE (747)
-  std::string rng = "qbasic";         //!< qbasic | pcg64
-  std::string split_mode = "fixed";   //!< fixed | computed
-  double fixed_split = 0.6;           //!< [-]
-  double initial_split = 0.75;        //!< computed split's start [-]
-  std::string weights = "0.333333,0.333333,0.333333";
-  double k2 = 0.014;                  //!< K2 intercept [1/s]; slope stays 0.002
-  double setpoint = 7.0;              //!< [pH]
-  double mid_target = 5.0;            //!< [pH]
-  double duration_s = 1800.0;         //!< [s]
-  std::string ramp_reading = "table"; //!< table | text | table-ocr
-  bool ratio_between_instants = false;
-  std::string ssinv_denominator = "listing";  //!< listing | correct
-  double sv_threshold = static_cast<double>(0.175f);
-  double split_filter = 0.6;
-  std::string controller = "pmbc";    //!< pmbc | pi
-  int trigger = 1;                    //!< 1 | 2
-  bool blender = false;
-  std::set<std::string> given;        //!< long names of the flags given (e.g. "--k2")
+  std::string scenario = "step";            //!< regulatory | step | ramp | FILE.toml
+  std::map<std::string, std::string> values;  //!< flag -> text as given
+  std::map<std::string, bool> switches;       //!< switch flag -> given
+  std::set<std::string> given;                //!< value flags that were given (even empty)
   std::string csv_path;
   std::string summary_path;
   bool timing = false;
@@ -51,13 +43,10 @@ struct RunSetup {
   const control::ClosedLoopOptions& options() const { return scenario.options; }
 };
 
-//! Registers the run's flags (all but the output paths) on `sub`.
+//! Registers --scenario and every RunFlags() flag on `sub`.
 void AddRunConfigOptions(CLI::App& sub, RunConfig& cfg);
 
-//! Records in cfg.given which of the run's flags were given on `sub` (call after parsing).
-void RecordGivenFlags(const CLI::App& sub, RunConfig& cfg);
-
-//! Checks every setting and builds the run; throws InputError naming the flag.
+//! Checks every setting and builds the run; throws InputError naming the flag and key.
 RunSetup MakeRunSetup(const RunConfig& cfg);
 
 //! The JSON summary: measures, counters and every setting (no wall-clock time).

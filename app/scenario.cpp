@@ -698,6 +698,24 @@ void SetScenarioKey(Scenario& s, const std::string& dotted_key, const std::strin
   }
 }
 
+void SetScenarioKeyFromText(Scenario& s, const std::string& dotted_key, const std::string& text,
+                            const std::string& where) {
+  const auto dot = dotted_key.find('.');
+  const Key* key = dot == std::string::npos
+                       ? nullptr
+                       : FindKey(dotted_key.substr(0, dot), dotted_key.substr(dot + 1));
+  std::string value = text;
+  if (key && key->type == ValueType::kString) {
+    value = "'" + text + "'";  // a TOML literal string: no escapes to worry about
+    if (text.find('\'') != std::string::npos || text.find('\n') != std::string::npos) {
+      throw InputError(where + ": '" + text + "' is not a valid choice");
+    }
+  } else if (key && key->type == ValueType::kNumbers && (text.empty() || text.front() != '[')) {
+    value = "[" + text + "]";
+  }
+  SetScenarioKey(s, dotted_key, value, where);
+}
+
 Scenario LoadScenarioFile(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) {

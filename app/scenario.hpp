@@ -43,6 +43,11 @@ Scenario ParseScenario(const std::string& text, const std::string& source);
 void SetScenarioKey(Scenario& s, const std::string& dotted_key, const std::string& toml_value,
                     const std::string& where);
 
+//! As SetScenarioKey, from a command-line value: a string key takes the text as it is, an
+//! array key takes "a,b,c" (brackets optional), the others take TOML ("0.04", "true").
+void SetScenarioKeyFromText(Scenario& s, const std::string& dotted_key, const std::string& text,
+                            const std::string& where);
+
 //! Every setting of `s`, as {section: {key: value}}: the summary's "settings".
 nlohmann::ordered_json ScenarioSettings(const Scenario& s);
 
