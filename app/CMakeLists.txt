@@ -3,6 +3,7 @@ add_library(pmbc_app
   csv.cpp
   cmd_speciate.cpp
   cmd_titrate.cpp
+  cmd_plot.cpp
   cmd_run.cpp
   cmd_scenario_keys.cpp
   run_config.cpp
@@ -12,7 +13,8 @@ target_include_directories(pmbc_app PUBLIC ${PROJECT_SOURCE_DIR}/app ${PROJECT_S
 target_link_libraries(pmbc_app PUBLIC pmbc_control pmbc_estimation pmbc_model CLI11::CLI11
                                       nlohmann_json::nlohmann_json
                                       tomlplusplus::tomlplusplus)
-target_compile_definitions(pmbc_app PUBLIC PMBC_VERSION="${PROJECT_VERSION}")
+target_compile_definitions(pmbc_app PUBLIC PMBC_VERSION="${PROJECT_VERSION}"
+  PMBC_PLOT_SCRIPT="${PROJECT_SOURCE_DIR}/scripts/pmbc_plot.py")
 
 add_executable(pmbc main.cpp)
 target_link_libraries(pmbc PRIVATE pmbc_app)

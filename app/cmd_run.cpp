@@ -29,7 +29,7 @@ constexpr const char* kColumns[] = {
     "e_out_est",      "af_filt_lpm",    "bf_filt_lpm",    "sv",              "ph_ss_target",
     "control",        "adapted"};
 
-void AppendRow(std::string& out, const control::PassRecord& r) {
+void AppendRow(std::string& out, const control::PassRecord& r, bool blender) {
   const double v[] = {r.time_s,
                       r.ph[0],
                       r.ph[1],
@@ -67,7 +67,9 @@ void AppendRow(std::string& out, const control::PassRecord& r) {
     out += FormatDouble(x);
   }
   out += r.control_instant ? ",1" : ",0";
-  out += r.adapted ? ",1\n" : ",0\n";
+  out += r.adapted ? ",1" : ",0";
+  if (blender) out += "," + FormatDouble(r.ph_blend);
+  out += '\n';
 }
 
 }  // namespace
@@ -97,11 +99,15 @@ void AddRunCommand(CLI::App& app, CommandAction& action) {
           first = false;
           csv += c;
         }
+        if (setup.options().plant.blender) csv += ",ph_blend";
         csv += '\n';
       }
       const auto start = std::chrono::steady_clock::now();
       control::PassObserver observer;
-      if (!cfg->csv_path.empty()) observer = [&csv](const control::PassRecord& r) { AppendRow(csv, r); };
+      const bool blender = setup.options().plant.blender;
+      if (!cfg->csv_path.empty()) {
+        observer = [&csv, blender](const control::PassRecord& r) { AppendRow(csv, r, blender); };
+      }
       const control::ClosedLoopSummary s = control::RunClosedLoop(setup.options(), *rng, observer);
       const double wall_s =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

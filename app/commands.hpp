@@ -15,5 +15,6 @@ void AddSpeciateCommand(CLI::App& app, CommandAction& action);
 void AddTitrateCommand(CLI::App& app, CommandAction& action);
 void AddRunCommand(CLI::App& app, CommandAction& action);
 void AddScenarioKeysCommand(CLI::App& app, CommandAction& action);
+void AddPlotCommand(CLI::App& app, CommandAction& action);
 
 }  // namespace pmbc::app

@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
   AddTitrateCommand(app, action);
   AddRunCommand(app, action);
   AddScenarioKeysCommand(app, action);
+  AddPlotCommand(app, action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
