@@ -17,7 +17,10 @@ void BM_ClosedLoopStepThesis(benchmark::State& state) {
     const auto s = pmbc::control::RunClosedLoop(options, rng);
     iae = s.iae;
     newton = s.engine.newton_iterations;
-    benchmark::DoNotOptimize(iae);
+    // DoNotOptimize on a const reference: the non-const overload of benchmark 1.7.1 clobbers
+    // doubles under GCC 12 (it reported the Newton count as the IAE).
+    const double& sink = iae;
+    benchmark::DoNotOptimize(sink);
   }
   state.counters["iae"] = iae;
   state.counters["newton_iterations"] = static_cast<double>(newton);
@@ -30,7 +33,8 @@ void BM_ClosedLoopStepThesisComputedSplit(benchmark::State& state) {
   options.controller.split.mode = pmbc::control::SplitMode::kComputed;
   for (auto _ : state) {
     pmbc::model::QBasicRandom rng(747.0);
-    benchmark::DoNotOptimize(pmbc::control::RunClosedLoop(options, rng).iae);
+    const double iae = pmbc::control::RunClosedLoop(options, rng).iae;
+    benchmark::DoNotOptimize(iae);
   }
 }
 BENCHMARK(BM_ClosedLoopStepThesisComputedSplit)->Unit(benchmark::kMillisecond);
