@@ -48,7 +48,8 @@ void RequireRange(double v, double lo, double hi, const char* flag, const char* 
 void AddRunConfigOptions(CLI::App& sub, RunConfig& c) {
   sub.add_option("--scenario", c.scenario, "regulatory (6.1), step (6.2) or ramp (6.3)")
       ->capture_default_str();
-  sub.add_option("--engine", c.engine, "plant engine: thesis (explicit Euler, the listing)")
+  sub.add_option("--engine", c.engine, "plant engine: thesis (explicit Euler, the listing) or exact (exact exponential\n"
+                 "solution between samples + robust speciation; docs/engines.md)")
       ->capture_default_str();
   sub.add_option("--seed", c.seed, "random seed (RANDOMIZE seed for qbasic); thesis: 747 137 274 3117")
       ->capture_default_str();
@@ -170,7 +171,8 @@ nlohmann::ordered_json SummaryJson(const RunConfig& c,
                           {"newton_iterations", s.engine.newton_iterations},
                           {"newton_singular_restarts", s.engine.singular_restarts},
                           {"newton_negative_restarts", s.engine.negative_restarts},
-                          {"newton_not_converged", s.engine.not_converged}};
+                          {"newton_not_converged", s.engine.not_converged},
+                          {"speciation_iterations", s.engine.speciation_iterations}};
   const control::SupervisorOptions& k = setup.options.controller;
   j["settings"] = {
       {"split", control::ToString(k.split.mode)},

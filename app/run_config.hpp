@@ -16,7 +16,7 @@ namespace pmbc::app {
 //! Settings of a run as given (strings parsed in MakeRunSetup, with errors naming the flag).
 struct RunConfig {
   std::string scenario = "step";      //!< regulatory | step | ramp
-  std::string engine = "thesis";      //!< thesis
+  std::string engine = "thesis";      //!< thesis | exact
   std::int64_t seed = 747;            //!< RANDOMIZE (747)
   std::string rng = "qbasic";         //!< qbasic | pcg64
   std::string split_mode = "fixed";   //!< fixed | computed

@@ -123,6 +123,8 @@ ClosedLoopSummary RunClosedLoop(const ClosedLoopOptions& o,
       rec.dg_fict = supervisor.acid().dgf;
       rec.iae = sum.iae;
       rec.influent = in.influent;
+      rec.base_flow_1_lpm = in.base_flow_1_lpm;
+      rec.base_flow_2_lpm = in.base_flow_2_lpm;
       rec.t_mid_k = pv.temperature_k[1];
       rec.t_out_k = pv.temperature_k[2];
       rec.ph_blend = pv.ph_blend;

@@ -53,6 +53,8 @@ struct PassRecord {
   double dg_fict = 0.0;                //!< fictitious acid dGf [cal/mol]
   double iae = 0.0;                    //!< running IAE [pH s]
   model::Influent influent;            //!< true influent of the pass
+  double base_flow_1_lpm = 0.0;        //!< BF1 into mixer 1 during the pass [L/min]
+  double base_flow_2_lpm = 0.0;        //!< BF2 into mixer 2 during the pass [L/min]
   double t_mid_k = 0.0, t_out_k = 0.0; //!< mixer temperatures [K]
   double ph_blend = 0.0;               //!< true pH leaving the blender (NaN without one) [-]
   double e_mid_est = 0.0, e_out_est = 0.0;  //!< CalBase's base estimates [mol/L]

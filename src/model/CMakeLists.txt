@@ -1,10 +1,13 @@
 add_library(pmbc_model
   equilibrium.cpp
   equilibrium_thesis.cpp
+  exact_engine.cpp
+  exact_mixer.cpp
   influent.cpp
   mixer.cpp
   plant_engine.cpp
   random.cpp
+  replay.cpp
   thesis_engine.cpp
   titration.cpp
   water.cpp

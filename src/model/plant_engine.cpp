@@ -2,27 +2,44 @@
 
 #include <stdexcept>
 
+#include "model/exact_engine.hpp"
 #include "model/thesis_engine.hpp"
 
 namespace pmbc::model {
 
 EngineKind ParseEngineKind(const std::string& name) {
   if (name == "thesis") return EngineKind::kThesis;
-  throw std::invalid_argument("unknown engine '" + name + "'; choose thesis");
+  if (name == "exact") return EngineKind::kExact;
+  throw std::invalid_argument("unknown engine '" + name + "'; choose thesis or exact");
 }
 
 std::string ToString(EngineKind kind) {
   switch (kind) {
     case EngineKind::kThesis: return "thesis";
+    case EngineKind::kExact: return "exact";
   }
   return "thesis";
 }
 
+std::optional<std::string> Validate(EngineKind kind, const EngineOptions& o) {
+  if (o.euler_substeps < 1) {
+    return "Euler substeps " + std::to_string(o.euler_substeps) + " must be >= 1";
+  }
+  if (kind != EngineKind::kThesis && o.euler_substeps != 1) {
+    return "Euler substeps apply to the thesis engine only, not to '" + ToString(kind) + "'";
+  }
+  return std::nullopt;
+}
+
 std::unique_ptr<PlantEngine> MakeEngine(EngineKind kind,
                                         const PlantParams& params,
-                                        const PlantState& initial) {
+                                        const PlantState& initial,
+                                        const EngineOptions& options) {
+  if (auto err = Validate(kind, options)) throw std::invalid_argument("MakeEngine: " + *err);
   switch (kind) {
-    case EngineKind::kThesis: return std::make_unique<ThesisEngine>(params, initial);
+    case EngineKind::kThesis:
+      return std::make_unique<ThesisEngine>(params, initial, options.euler_substeps);
+    case EngineKind::kExact: return std::make_unique<ExactEngine>(params, initial);
   }
   throw std::invalid_argument("MakeEngine: unknown engine kind");
 }

@@ -5,6 +5,7 @@
 #include <array>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "model/mixer.hpp"
@@ -26,7 +27,8 @@ struct EngineStats {
   long long newton_iterations = 0;   //!< accepted Newton steps, all points [-]
   long long singular_restarts = 0;   //!< det = 0 restarts [-]
   long long negative_restarts = 0;   //!< [H+] < 0 restarts [-]
-  long long not_converged = 0;       //!< solves that hit ThesisNewtonOptions::max_passes [-]
+  long long not_converged = 0;       //!< solves that hit their iteration cap [-]
+  long long speciation_iterations = 0;  //!< robust SolveSpeciation iterations, all points [-]
 };
 
 //! An engine advances the mixers over one sample with the inputs held constant and returns
@@ -46,14 +48,28 @@ class PlantEngine {
 //! The engines pmbc has.
 enum class EngineKind {
   kThesis,  //!< explicit Euler at dt + the thesis Newton (PMBC.BAS DataGen)
+  kExact,   //!< the exact exponential solution + the robust speciation (the reference)
 };
 
-EngineKind ParseEngineKind(const std::string& name);  //!< "thesis"; throws std::invalid_argument
+//! "thesis" or "exact"; throws std::invalid_argument naming the choices.
+EngineKind ParseEngineKind(const std::string& name);
 std::string ToString(EngineKind kind);
 
+//! Settings of an engine beyond the plant's parameters.
+struct EngineOptions {
+  //! kThesis only: explicit Euler substeps per sample (step dt / n). 1 is the listing's
+  //! DataGen, bit for bit; more are for convergence studies and benchmarks [-].
+  int euler_substeps = 1;
+};
+
+//! nullopt when `o` is valid for `kind`, else what is wrong.
+std::optional<std::string> Validate(EngineKind kind, const EngineOptions& o);
+
 //! A new engine of `kind` for a plant with `params`, from `initial`.
+//! Throws std::invalid_argument when the options are invalid for `kind`.
 std::unique_ptr<PlantEngine> MakeEngine(EngineKind kind,
                                         const PlantParams& params,
-                                        const PlantState& initial = ListingInitialState());
+                                        const PlantState& initial = ListingInitialState(),
+                                        const EngineOptions& options = {});
 
 }  // namespace pmbc::model

@@ -1,12 +1,21 @@
 #include "model/thesis_engine.hpp"
 
+#include <stdexcept>
+#include <string>
+
 #include "model/water.hpp"
 #include "model/weak_acid.hpp"
 
 namespace pmbc::model {
 
-ThesisEngine::ThesisEngine(const PlantParams& params, const PlantState& initial)
-    : params_(params), state_(initial) {}
+ThesisEngine::ThesisEngine(const PlantParams& params, const PlantState& initial, int euler_substeps)
+    : params_(params), substep_params_(params), euler_substeps_(euler_substeps), state_(initial) {
+  if (euler_substeps < 1) {
+    throw std::invalid_argument("ThesisEngine: Euler substeps " + std::to_string(euler_substeps) +
+                                " must be >= 1");
+  }
+  substep_params_.dt_s = params.dt_s / static_cast<double>(euler_substeps);
+}
 
 void ThesisEngine::Count(const ThesisSpeciationResult& r) {
   stats_.newton_iterations += r.iterations;
@@ -16,7 +25,11 @@ void ThesisEngine::Count(const ThesisSpeciationResult& r) {
 }
 
 PointValues ThesisEngine::Step(const MixerInputs& in) {
-  ThesisEulerStep(state_, in, params_);
+  if (euler_substeps_ == 1) {
+    ThesisEulerStep(state_, in, params_);
+  } else {
+    for (int k = 0; k < euler_substeps_; ++k) ThesisEulerStep(state_, in, substep_params_);
+  }
   ++stats_.steps;
   const double g = in.influent.dg_cal_per_mol;
   PointValues out;

@@ -1,0 +1,36 @@
+// Open-loop replay: recorded mixer inputs, one per pass, through any engine. Only the
+// plant is integrated (no instruments, no controller, no random draws), so two engines
+// can be compared pointwise on identical inputs. [docs/engines.md]
+#pragma once
+
+#include <span>
+#include <vector>
+
+#include "model/mixer.hpp"
+#include "model/plant_engine.hpp"
+
+namespace pmbc::model {
+
+//! The plant after one replayed pass.
+struct ReplayPass {
+  PointValues values;  //!< pH and temperatures at the end of the pass
+  PlantState state;    //!< the engine's state at the end of the pass
+};
+
+//! A whole replay: one ReplayPass per input, in order, and the engine's counters.
+struct ReplayResult {
+  std::vector<ReplayPass> passes;
+  EngineStats stats;
+};
+
+//! Steps `engine` once per element of `inputs` (each held constant over one sample).
+ReplayResult Replay(std::span<const MixerInputs> inputs, PlantEngine& engine);
+
+//! As above with a new engine of `kind` for the plant `params`, from `initial`.
+ReplayResult Replay(std::span<const MixerInputs> inputs,
+                    EngineKind kind,
+                    const PlantParams& params,
+                    const PlantState& initial = ListingInitialState(),
+                    const EngineOptions& options = {});
+
+}  // namespace pmbc::model
