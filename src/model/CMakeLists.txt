@@ -4,6 +4,7 @@ add_library(pmbc_model
   exact_engine.cpp
   exact_mixer.cpp
   influent.cpp
+  mass_balance.cpp
   mixer.cpp
   plant_engine.cpp
   random.cpp
