@@ -79,6 +79,14 @@ SpeciationResult SolveSpeciationK(const Composition& c,
     // Newton in p: dF/dp = dF/dh * dh/dp = -ln(10) h dF/dh.
     const double dfdp = -kLn10 * h * ChargeBalanceSlope(c, ka, kw, h);
     double p_next = p - f / dfdp;
+    // A Newton step below the tolerance ends the solve here, even when it rounds to p
+    // itself: p has just become an end of the bracket, and bisecting would throw away a
+    // converged p for the bracket's middle (30-40 more iterations from a warm start).
+    if (std::abs(p_next - p) <= options.ph_tolerance) {
+      if (p_next > p_lo && p_next < p_hi) p = p_next;
+      result.status = SpeciationStatus::kConverged;
+      break;
+    }
     if (!(p_next > p_lo && p_next < p_hi)) p_next = 0.5 * (p_lo + p_hi);  // bisect
     const double step = std::abs(p_next - p);
     p = p_next;
