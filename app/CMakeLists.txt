@@ -3,7 +3,9 @@ add_library(pmbc_app
   csv.cpp
   cmd_speciate.cpp
   cmd_titrate.cpp
+  cmd_replay.cpp
   cmd_run.cpp
+  inputs_csv.cpp
   run_config.cpp
 )
 target_include_directories(pmbc_app PUBLIC ${PROJECT_SOURCE_DIR}/app ${PROJECT_SOURCE_DIR}/src)

@@ -13,6 +13,7 @@
 #include "cli_error.hpp"
 #include "commands.hpp"
 #include "control/closed_loop.hpp"
+#include "inputs_csv.hpp"
 #include "model/random.hpp"
 #include "run_config.hpp"
 
@@ -81,6 +82,8 @@ void AddRunCommand(CLI::App& app, CommandAction& action) {
   AddRunConfigOptions(*sub, *cfg);
   sub->add_option("--out", cfg->csv_path, "CSV of every pass (columns: docs/cli.md)");
   sub->add_option("--summary", cfg->summary_path, "JSON summary of the run");
+  sub->add_option("--record-inputs", cfg->inputs_path,
+                  "CSV of the mixers' inputs of every pass, for pmbc replay (docs/cli.md)");
   sub->add_flag("--timing", cfg->timing, "add the wall-clock time to the summary (not reproducible)");
   sub->callback([cfg, &action] {
     action = [cfg] {
@@ -98,9 +101,20 @@ void AddRunCommand(CLI::App& app, CommandAction& action) {
         }
         csv += '\n';
       }
+      std::string inputs;
+      if (!cfg->inputs_path.empty()) {
+        inputs.reserve(static_cast<std::size_t>(control::PassCount(setup.options)) * 260);
+        inputs = InputsCsvHeader();
+      }
       const auto start = std::chrono::steady_clock::now();
       control::PassObserver observer;
-      if (!cfg->csv_path.empty()) observer = [&csv](const control::PassRecord& r) { AppendRow(csv, r); };
+      if (!cfg->csv_path.empty() || !cfg->inputs_path.empty()) {
+        const model::PlantParams& plant = setup.options.plant;
+        observer = [&csv, &inputs, &plant, cfg](const control::PassRecord& r) {
+          if (!cfg->csv_path.empty()) AppendRow(csv, r);
+          if (!cfg->inputs_path.empty()) inputs += InputsCsvRow(r, plant);
+        };
+      }
       const control::ClosedLoopSummary s = control::RunClosedLoop(setup.options, *rng, observer);
       const double wall_s =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -109,6 +123,9 @@ void AddRunCommand(CLI::App& app, CommandAction& action) {
       if (cfg->timing) j["wall_time_s"] = wall_s;
       if (!cfg->csv_path.empty()) {
         WriteFileAtomically(cfg->csv_path, [&csv](std::ostream& os) { os << csv; });
+      }
+      if (!cfg->inputs_path.empty()) {
+        WriteFileAtomically(cfg->inputs_path, [&inputs](std::ostream& os) { os << inputs; });
       }
       if (!cfg->summary_path.empty()) {
         const std::string text = j.dump(2) + "\n";

@@ -14,5 +14,6 @@ using CommandAction = std::function<int()>;
 void AddSpeciateCommand(CLI::App& app, CommandAction& action);
 void AddTitrateCommand(CLI::App& app, CommandAction& action);
 void AddRunCommand(CLI::App& app, CommandAction& action);
+void AddReplayCommand(CLI::App& app, CommandAction& action);
 
 }  // namespace pmbc::app

@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   AddSpeciateCommand(app, action);
   AddTitrateCommand(app, action);
   AddRunCommand(app, action);
+  AddReplayCommand(app, action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -34,6 +34,7 @@ struct RunConfig {
   double split_filter = 0.6;
   std::string csv_path;
   std::string summary_path;
+  std::string inputs_path;  //!< --record-inputs: the mixers' inputs of every pass
   bool timing = false;
 };
 
