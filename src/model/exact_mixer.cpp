@@ -1,6 +1,7 @@
 #include "model/exact_mixer.hpp"
 
 #include <algorithm>
+#include <utility>
 #include <array>
 #include <cmath>
 #include <initializer_list>
@@ -17,45 +18,57 @@ namespace {
 // series; at or above it the recursion is used. At the threshold the recursion cancels
 // about a factor e (1.5 bits) and the series needs about 20 terms.
 constexpr double kSeriesMaxSpread = 1.0;
-// Terms of the series: with spread < 1 and n <= 8 the neglected tail is below 1e-25 of
-// the sum.
-constexpr int kSeriesTerms = 26;
+// The series stops when a term falls below this fraction of the sum: the terms decrease
+// and alternate, so the neglected tail is smaller still.
+constexpr double kSeriesRelTol = 1e-17;
+// At most this many terms: with spread < 1 and n <= 8 the 30th term is below 1e-25 of the
+// sum, so the cap is never what stops the series.
+constexpr int kSeriesMaxTerms = 30;
+
+// 1/k! for k = 0 .. kSeriesMaxTerms + kMaxConvolutionRates.
+constexpr std::array<double, kSeriesMaxTerms + kMaxConvolutionRates + 1> kInvFactorial = [] {
+  std::array<double, kSeriesMaxTerms + kMaxConvolutionRates + 1> f{};
+  f[0] = 1.0;
+  for (std::size_t k = 1; k < f.size(); ++k) f[k] = f[k - 1] / static_cast<double>(k);
+  return f;
+}();
 
 // G_n(x_0..x_{n-1}) = (-1)^(n-1) g[x_0..x_{n-1}] with g(x) = e^{-x}, for x sorted
 // ascending. The scaled form of ExponentialConvolution: E(r; t) = t^(n-1) G_n(r t).
 double ScaledConvolution(const double* x, std::size_t n) {
   const double x0 = x[0];
-  if (n == 1) return std::exp(-x0);
+  // e^{-x0}; the rate 0 of the sources and integrals is common enough to skip the call.
+  const double e0 = x0 == 0.0 ? 1.0 : std::exp(-x0);
+  if (n == 1) return e0;
   const double spread = x[n - 1] - x0;
   if (n == 2) {
     // G_2 = (e^{-x0} - e^{-x1}) / (x1 - x0) = e^{-x0} (-expm1(-H)) / H,  -> e^{-x0} at H = 0
-    return spread == 0.0 ? std::exp(-x0) : std::exp(-x0) * (-std::expm1(-spread) / spread);
+    return spread == 0.0 ? e0 : e0 * (-std::expm1(-spread) / spread);
   }
   if (spread < kSeriesMaxSpread) {
     // With y_j = x_j - x0 in [0, H), the divided difference of y^k over n nodes is the
     // complete homogeneous symmetric polynomial h_(k-n+1)(y), so
     //   G_n = e^{-x0} sum_{m >= 0} (-1)^m h_m(y_1..y_{n-1}) / (m + n - 1)!
-    // h_m is built one variable at a time: h_m <- h_m + y_j h_(m-1) (m ascending).
-    std::array<double, kSeriesTerms> h{};
-    h[0] = 1.0;
+    // h_m of the first j variables: h_m^(j) = h_m^(j-1) + y_j h_(m-1)^(j), h_m^(0) = 0
+    // for m > 0, h_0 = 1. `h[j]` holds h_m^(j) of the current m.
+    std::array<double, kMaxConvolutionRates> h{};
+    std::array<double, kMaxConvolutionRates> y{};
     for (std::size_t j = 1; j < n; ++j) {
-      const double y = x[j] - x0;
-      for (int m = 1; m < kSeriesTerms; ++m) h[m] += y * h[m - 1];
+      h[j] = 1.0;
+      y[j] = x[j] - x0;
     }
-    // 1/(m + n - 1)! for each m, then sum from the smallest term up.
-    std::array<double, kSeriesTerms> inv_fact{};
-    double f = 1.0;
-    for (std::size_t i = 2; i < n; ++i) f /= static_cast<double>(i);
-    for (int m = 0; m < kSeriesTerms; ++m) {
-      inv_fact[m] = f;
-      f /= static_cast<double>(static_cast<std::size_t>(m) + n);
-    }
-    double sum = 0.0;
-    for (int m = kSeriesTerms - 1; m >= 0; --m) {
-      const double term = h[m] * inv_fact[m];
+    double sum = kInvFactorial[n - 1];
+    for (int m = 1; m <= kSeriesMaxTerms; ++m) {
+      double hm = 0.0;  // h_m^(0)
+      for (std::size_t j = 1; j < n; ++j) {
+        hm += y[j] * h[j];
+        h[j] = hm;
+      }
+      const double term = hm * kInvFactorial[static_cast<std::size_t>(m) + n - 1];
       sum += (m % 2 == 0) ? term : -term;
+      if (term <= kSeriesRelTol * sum) break;
     }
-    return std::exp(-x0) * sum;
+    return e0 * sum;
   }
   // Divided-difference recursion, both parts positive and the first the larger:
   //   G_n(x_0..x_{n-1}) = (G_(n-1)(x_0..x_{n-2}) - G_(n-1)(x_1..x_{n-1})) / (x_{n-1} - x_0)
@@ -143,7 +156,10 @@ double ExponentialConvolution(std::span<const double> rates_per_s, double t_s) {
     }
     x[i] = r * t_s;
   }
-  std::sort(x.begin(), x.begin() + static_cast<std::ptrdiff_t>(n));
+  // Insertion sort: n is at most 8.
+  for (std::size_t i = 1; i < n; ++i) {
+    for (std::size_t j = i; j > 0 && x[j - 1] > x[j]; --j) std::swap(x[j - 1], x[j]);
+  }
   double t_power = 1.0;  // t^(n-1)
   for (std::size_t i = 1; i < n; ++i) t_power *= t_s;
   return t_power * ScaledConvolution(x.data(), n);
