@@ -103,6 +103,42 @@ void Semigroup() {
   }
 }
 
+// Constant inputs (the step's second composition, BF = 0.9 L/min) for 60 residence times of
+// the slowest vessel, from the listing's initial state, against the steady state of the
+// mass balance; concentrations whose steady state is 0 compared against 1e-12 mol/L.
+void SteadyStateStudy() {
+  for (bool blender : {false, true}) {
+    for (double split : {0.6, 1.0}) {
+      model::MixerInputs in;
+      in.influent.composition = {.weak_acid = 0.03, .strong_acid = 0.01, .salt = 5e-5, .base = 0.0};
+      in.influent.temperature_k = 305.0;
+      in.influent.flow_lpm = 2.01;
+      in.base_flow_1_lpm = 0.9 * split;
+      in.base_flow_2_lpm = 0.9 * (1.0 - split);
+      model::PlantParams p;
+      p.blender = blender;
+      const double tau_s = 60.0 * (blender ? p.blender_volume_l : p.mixer_volume_l) /
+                           (in.influent.flow_lpm + in.base_flow_1_lpm);
+      model::PlantState s = model::ListingInitialState();
+      const int passes = static_cast<int>(std::ceil(60.0 * tau_s / p.dt_s));
+      for (int i = 0; i < passes; ++i) model::ExactMixerStep(s, in, p);
+      const model::PlantState ss = model::SteadyState(in, p);
+      double worst = 0.0;
+      const std::array<const model::MixerState*, 3> va = {&s.mixers[0], &s.mixers[1], &s.blender};
+      const std::array<const model::MixerState*, 3> vb = {&ss.mixers[0], &ss.mixers[1], &ss.blender};
+      for (std::size_t i = 0; i < (blender ? 3u : 2u); ++i) {
+        const auto x = Values(*va[i]), y = Values(*vb[i]);
+        for (std::size_t k = 0; k < 5; ++k) {
+          worst = std::max(worst, std::abs(x[k] - y[k]) / std::max({std::abs(x[k]), std::abs(y[k]), 1e-12}));
+        }
+      }
+      char c[48];
+      std::snprintf(c, sizeof c, "%s_split%g", blender ? "blender" : "mixers", split);
+      Emit("steady_state", c, "max_rel_diff_after_60_tau", worst);
+    }
+  }
+}
+
 void Balance(const Recording& rec) {
   for (bool blender : {false, true}) {
     model::PlantParams p;
@@ -214,6 +250,7 @@ void RoundTrip() {
 int main() {
   std::printf("study,case,measure,value\n");
   Semigroup();
+  SteadyStateStudy();
   const Recording rec = Record(747, model::EngineKind::kExact);
   Balance(rec);
   Convergence(rec);
