@@ -284,10 +284,11 @@ MixerState Outlet(const PlantState& s, const PlantParams& p) {
 }
 
 TEST(PlantBalance, ClosesToRoundingForTheExactEngineWithExactOutflowIntegrals) {
-  // Each pass's in, out and accumulation are exact up to rounding; over 8999 passes the
-  // sums gather rounding of order passes * eps * (largest term): 1e-11 of the throughput
-  // leaves a margin of 5 over the worst measured (about 2e-12, docs/engines.md).
-  constexpr double kRelTol = 1e-11;
+  // Each pass's in, out and accumulation are exact up to rounding of a few ulp; over 8999
+  // passes the sums random-walk to about sqrt(8999) x 4 eps = 1e-13 of the throughput at worst.
+  // Measured: below 2e-15 on these inputs, 1.2e-14 on the recorded step run
+  // (docs/engines.md). A lost term (a wrong coupling, a missing integral) is 1e-3 or more.
+  constexpr double kRelTol = 1e-13;
   const std::vector<MixerInputs> inputs = SyntheticInputs();
   for (bool blender : {false, true}) {
     PlantParams p;
@@ -313,7 +314,7 @@ TEST(PlantBalance, ThesisEulerLosesOnlyItsInterVesselTransferTerm) {
   // mixer 2 (DataGen updates mixer 1 first): the plant-wide residual of a pass is
   //   -dt/60 [F1 (c1_new - c1_old) + (blender) F (c2_new - c2_old)],
   // with the outflow as the step removes it, dt c_outlet(old). Checked to rounding.
-  constexpr double kRelTol = 1e-11;
+  constexpr double kRelTol = 1e-13;  // as the exact engine's balance: sums of 8999 roundings
   const std::vector<MixerInputs> inputs = SyntheticInputs();
   for (bool blender : {false, true}) {
     PlantParams p;
