@@ -6,6 +6,8 @@ add_library(pmbc_app
   cmd_plot.cpp
   cmd_run.cpp
   cmd_scenario_keys.cpp
+  cmd_replay.cpp
+  inputs_csv.cpp
   run_config.cpp
   scenario.cpp
 )

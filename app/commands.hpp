@@ -16,5 +16,6 @@ void AddTitrateCommand(CLI::App& app, CommandAction& action);
 void AddRunCommand(CLI::App& app, CommandAction& action);
 void AddScenarioKeysCommand(CLI::App& app, CommandAction& action);
 void AddPlotCommand(CLI::App& app, CommandAction& action);
+void AddReplayCommand(CLI::App& app, CommandAction& action);
 
 }  // namespace pmbc::app

@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
   AddRunCommand(app, action);
   AddScenarioKeysCommand(app, action);
   AddPlotCommand(app, action);
+  AddReplayCommand(app, action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

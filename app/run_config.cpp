@@ -8,7 +8,9 @@ namespace pmbc::app {
 
 const std::vector<RunFlag>& RunFlags() {
   static const std::vector<RunFlag> flags = {
-      {"--engine", "run.engine", "plant engine: thesis (explicit Euler, the listing)", false},
+      {"--engine", "run.engine",
+       "plant engine: thesis (explicit Euler, the listing) or exact (exact exponential solution\n"
+       "between samples + robust speciation; docs/engines.md)", false},
       {"--seed", "run.seed", "random seed (RANDOMIZE seed for qbasic); thesis: 747 137 274 3117", false},
       {"--rng", "run.rng", "random stream: qbasic (the thesis's RND) or pcg64", false},
       {"--duration", "run.duration_s", "simulated time D [s]: round(D/0.2) - 1 passes (1800)", false},
@@ -114,7 +116,8 @@ nlohmann::ordered_json SummaryJson(const RunConfig& c,
                           {"newton_iterations", s.engine.newton_iterations},
                           {"newton_singular_restarts", s.engine.singular_restarts},
                           {"newton_negative_restarts", s.engine.negative_restarts},
-                          {"newton_not_converged", s.engine.not_converged}};
+                          {"newton_not_converged", s.engine.not_converged},
+                          {"speciation_iterations", s.engine.speciation_iterations}};
   if (s.pi_tuning) {
     nlohmann::ordered_json pi;
     if (s.pi_model) {

@@ -34,6 +34,7 @@ struct RunConfig {
   std::set<std::string> given;                //!< value flags that were given (even empty)
   std::string csv_path;
   std::string summary_path;
+  std::string inputs_path;  //!< --record-inputs: the mixers' inputs of every pass
   bool timing = false;
 };
 

@@ -178,7 +178,7 @@ std::vector<Key> MakeKeys() {
   k.push_back(Str("run", "rng", "SPEC 1.6", "random stream", {"qbasic", "pcg64"},
                   [](Scenario& s, const std::string& v) { s.rng = model::ParseRandomKind(v); },
                   [](const Scenario& s) { return model::ToString(s.rng); }));
-  k.push_back(Str("run", "engine", "SPEC 1.2", "plant engine (thesis: explicit Euler, the listing)", {},
+  k.push_back(Str("run", "engine", "SPEC 1.2", "plant engine: thesis (explicit Euler, the listing) or exact (docs/engines.md)", {},
                   [](Scenario& s, const std::string& v) {
                     Rethrowing([&] { s.options.engine = model::ParseEngineKind(v); });
                   },

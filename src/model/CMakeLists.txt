@@ -1,10 +1,14 @@
 add_library(pmbc_model
   equilibrium.cpp
   equilibrium_thesis.cpp
+  exact_engine.cpp
+  exact_mixer.cpp
   influent.cpp
+  mass_balance.cpp
   mixer.cpp
   plant_engine.cpp
   random.cpp
+  replay.cpp
   thesis_engine.cpp
   titration.cpp
   water.cpp
