@@ -1,6 +1,8 @@
 add_library(pmbc_estimation
+  estimator_ceres.cpp
   estimator_thesis.cpp
   fictitious_acid.cpp
 )
 target_include_directories(pmbc_estimation PUBLIC ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(pmbc_estimation PUBLIC pmbc_model)
+# Ceres is public: residuals.hpp uses ceres::Jet, estimator_ceres.hpp uses Eigen.
+target_link_libraries(pmbc_estimation PUBLIC pmbc_model Ceres::ceres Eigen3::Eigen)
