@@ -1,8 +1,5 @@
 #include "estimation/estimator_ceres.hpp"
 
-#include <ceres/ceres.h>
-
-#include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
 #include <memory>
@@ -10,6 +7,9 @@
 #include <stdexcept>
 #include <utility>
 #include <vector>
+
+#include <Eigen/SVD>
+#include <ceres/ceres.h>
 
 #include "estimation/residuals.hpp"
 #include "model/units.hpp"

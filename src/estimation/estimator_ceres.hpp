@@ -4,11 +4,12 @@
 // both take the same data. [W89 5.1, App. F; SPEC 2.3; docs/estimation.md]
 #pragma once
 
-#include <Eigen/Core>
 #include <array>
 #include <limits>
 #include <optional>
 #include <string>
+
+#include <Eigen/Core>
 
 #include "estimation/estimator_thesis.hpp"
 #include "estimation/fictitious_acid.hpp"
