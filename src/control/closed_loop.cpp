@@ -139,6 +139,7 @@ ClosedLoopSummary RunClosedLoop(const ClosedLoopOptions& o,
   }
   sum.adaptpar_calls = supervisor.adaptpar_calls();
   sum.adaptpar_not_converged = supervisor.adaptpar_not_converged();
+  sum.fits = supervisor.fit_counts();
   sum.base_used_mol = sum.base_used_l * o.plant.base_concentration;
   sum.engine = engine->stats();
   return sum;

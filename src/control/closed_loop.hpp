@@ -61,7 +61,7 @@ struct PassRecord {
   double sv = 0.0;                     //!< filtered sd of effluent pH [pH]
   double ph_ss_target = 0.0;           //!< last GMC target [pH]
   bool control_instant = false;
-  bool adapted = false;                //!< AdaptPar ran in this pass
+  bool adapted = false;                //!< the estimator ran in this pass
 };
 
 //! Measures of a whole run.
@@ -71,9 +71,10 @@ struct ClosedLoopSummary {
   double iae_0_1700 = 0.0;  //!< the same over control instants with time <= 1700 s (6.5)
   double iae_true = 0.0;    //!< as iae with the true effluent pH
   int control_instants = 0;
-  int adaptpar_calls = 0;
+  int adaptpar_calls = 0;          //!< AdaptPar calls (thesis estimator only)
   int adaptpar_not_converged = 0;
-  int parameterization_episodes = 0;  //!< runs of consecutive control instants with AdaptPar
+  FitCounts fits;                  //!< parameterizations by outcome, either estimator
+  int parameterization_episodes = 0;  //!< runs of consecutive control instants with a fit
   double base_used_l = 0.0;           //!< titrant through the valve [L]
   double base_used_mol = 0.0;         //!< [mol]
   double time_outside_half_s = 0.0;   //!< true effluent outside setpoint +- 0.5 [s]

@@ -24,6 +24,33 @@ SplitMode ParseSplitMode(const std::string& name) {
 
 std::string ToString(SplitMode mode) { return mode == SplitMode::kFixed ? "fixed" : "computed"; }
 
+EstimatorKind ParseEstimatorKind(const std::string& name) {
+  if (name == "thesis") return EstimatorKind::kThesis;
+  if (name == "ceres") return EstimatorKind::kCeres;
+  throw std::invalid_argument("unknown estimator '" + name + "'; choose thesis or ceres");
+}
+
+std::string ToString(EstimatorKind kind) {
+  return kind == EstimatorKind::kThesis ? "thesis" : "ceres";
+}
+
+void FitCounts::Count(estimation::EstimationStatus status) {
+  switch (status) {
+    case estimation::EstimationStatus::kConverged:
+      ++converged;
+      break;
+    case estimation::EstimationStatus::kOnBound:
+      ++on_bound;
+      break;
+    case estimation::EstimationStatus::kRankDeficient:
+      ++rank_deficient;
+      break;
+    case estimation::EstimationStatus::kFailed:
+      ++failed;
+      break;
+  }
+}
+
 std::optional<std::string> Validate(const SupervisorOptions& o) {
   std::ostringstream os;
   if (!(o.setpoint_ph >= 0.0 && o.setpoint_ph <= 14.0)) {
@@ -49,6 +76,9 @@ std::optional<std::string> Validate(const SupervisorOptions& o) {
     sum += w;
   }
   if (!(sum > 0.0)) return "at least one weight must be positive";
+  if (o.estimator_kind == EstimatorKind::kCeres) {
+    if (auto c = estimation::Validate(o.ceres)) return "ceres estimator: " + *c;
+  }
   if (!(o.base_balance.mixer_volume_l > 0.0)) return "controller mixer volume must be > 0 L";
   if (!(o.base_balance.base_concentration > 0.0)) {
     return "controller base concentration must be > 0 mol/L";
@@ -114,11 +144,25 @@ SupervisorStep Supervisor::Step(double time_s,
         .wastewater_flow_lpm = eafcf,
         .base_flow_lpm = in.base_flow_lpm,
         .split = split_};
-    const estimation::ThesisEstimatorResult r = estimation::AdaptPar(acid_, data, o_.estimator);
-    acid_ = r.acid;
-    ++adaptpar_calls_;
-    if (!r.converged) ++adaptpar_not_converged_;
-    step.adapted = true;
+    if (o_.estimator_kind == EstimatorKind::kThesis) {
+      const estimation::ThesisEstimatorResult r = estimation::AdaptPar(acid_, data, o_.estimator);
+      acid_ = r.acid;  // used whatever happened, as the listing does
+      ++adaptpar_calls_;
+      if (!r.converged) ++adaptpar_not_converged_;
+      fits_.Count(!r.converged      ? estimation::EstimationStatus::kFailed
+                  : r.exgrt_clamped ? estimation::EstimationStatus::kOnBound
+                                    : estimation::EstimationStatus::kConverged);
+    } else {
+      // The current model is the fallback start (and the start of StartKind::kGiven).
+      const estimation::EstimationResult r = estimation::Estimate(data, o_.ceres, acid_);
+      fits_.Count(r.status);
+      if (r.usable()) {
+        acid_ = r.acid;
+      } else {
+        ++fits_.kept_previous;  // keep the previous (Af, dGf)
+      }
+    }
+    step.adapted = true;  // and, as the listing, the integral is reset whatever the fit did
     eint_ = 0.0;  // irp=0; eint=0.0D0
   }
 

@@ -10,10 +10,33 @@
 #include "control/reparam_trigger.hpp"
 #include "control/split.hpp"
 #include "estimation/base_balance.hpp"
+#include "estimation/estimator_ceres.hpp"
 #include "estimation/estimator_thesis.hpp"
 #include "estimation/fictitious_acid.hpp"
 
 namespace pmbc::control {
+
+//! Which estimator re-parameterizes the fictitious acid when the trigger fires.
+enum class EstimatorKind {
+  kThesis,  //!< AdaptPar as printed; its result is used as the listing uses it [PMBC.BAS]
+  kCeres,   //!< estimation::Estimate; only kConverged fits replace the model
+};
+
+//! Parses "thesis" or "ceres"; throws std::invalid_argument naming the choices.
+EstimatorKind ParseEstimatorKind(const std::string& name);
+std::string ToString(EstimatorKind kind);
+
+//! Fits by outcome over a run. The thesis estimator's outcomes: not converged in 75
+//! iterations is kFailed, exp(dGf/RT) raised to 1 is kOnBound (dGf's lower bound 0).
+struct FitCounts {
+  int converged = 0;
+  int on_bound = 0;
+  int rank_deficient = 0;
+  int failed = 0;
+  int kept_previous = 0;  //!< fits not used: the previous (Af, dGf) was kept (Ceres only)
+  int Total() const { return converged + on_bound + rank_deficient + failed; }
+  void Count(estimation::EstimationStatus status);
+};
 
 //! Every setting of the controller; defaults are the base-case controller of section 6.1.
 struct SupervisorOptions {
@@ -21,7 +44,9 @@ struct SupervisorOptions {
   GmcOptions gmc;
   TriggerOptions trigger;
   SplitOptions split;
-  estimation::ThesisEstimatorOptions estimator;
+  EstimatorKind estimator_kind = EstimatorKind::kThesis;
+  estimation::ThesisEstimatorOptions estimator;  //!< AdaptPar's settings (kThesis)
+  estimation::EstimatorOptions ceres;            //!< the Ceres estimator's (kCeres)
   estimation::BaseBalanceOptions base_balance;  //!< the controller's assumed V and bc
   estimation::SsinvDenominator ssinv_denominator = estimation::SsinvDenominator::kListing;
   double base_flow_max_lpm = 1.5;  //!< clip of BF_sp to [0, 1.5] [L/min]
@@ -49,7 +74,7 @@ struct ControllerInputs {
 //! What one pass of the supervisor did.
 struct SupervisorStep {
   bool control_instant = false;  //!< time > ctltime
-  bool adapted = false;          //!< AdaptPar ran
+  bool adapted = false;          //!< the trigger fired and the estimator ran
   double error = 0.0;            //!< e = setpoint - pH_out,measured at the instant [pH]
 };
 
@@ -69,8 +94,9 @@ class Supervisor {
   const SteadyStateFilter& filter() const { return filter_; }
   double ph_ss_target() const { return phss_; }     //!< last GMC target [pH]
   double error_integral() const { return eint_; }   //!< [pH s]
-  int adaptpar_calls() const { return adaptpar_calls_; }
+  int adaptpar_calls() const { return adaptpar_calls_; }  //!< AdaptPar calls (kThesis)
   int adaptpar_not_converged() const { return adaptpar_not_converged_; }
+  const FitCounts& fit_counts() const { return fits_; }   //!< either estimator
 
  private:
   SupervisorOptions o_;
@@ -84,6 +110,7 @@ class Supervisor {
   estimation::FictitiousAcid acid_;
   int adaptpar_calls_ = 0;
   int adaptpar_not_converged_ = 0;
+  FitCounts fits_;
 };
 
 }  // namespace pmbc::control
