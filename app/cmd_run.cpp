@@ -117,8 +117,14 @@ void AddRunCommand(CLI::App& app, CommandAction& action) {
       std::cout << "pmbc run: scenario " << cfg->scenario << ", engine " << cfg->engine << ", seed "
                 << cfg->seed << " (" << cfg->rng << "), split " << cfg->split_mode << ": IAE "
                 << FormatDouble(std::round(s.iae * 10.0) / 10.0) << " (200 s to end), "
-                << s.parameterization_episodes << " parameterization episodes, "
-                << s.adaptpar_calls << " AdaptPar calls\n";
+                << s.parameterization_episodes << " parameterization episodes, ";
+      if (setup.options.controller.estimator_kind == control::EstimatorKind::kThesis) {
+        std::cout << s.adaptpar_calls << " AdaptPar calls\n";
+      } else {
+        std::cout << s.fits.Total() << " Ceres fits (" << s.fits.converged << " converged, "
+                  << s.fits.on_bound << " on a bound, " << s.fits.rank_deficient
+                  << " rank-deficient, " << s.fits.failed << " failed)\n";
+      }
       return kExitOk;
     };
   });

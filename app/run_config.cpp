@@ -43,6 +43,50 @@ void RequireRange(double v, double lo, double hi, const char* flag, const char* 
   }
 }
 
+void SetEstimator(const RunConfig& c, control::SupervisorOptions& k) {
+  try {
+    k.estimator_kind = control::ParseEstimatorKind(c.estimator);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(std::string("--estimator: ") + e.what());
+  }
+  const bool ceres_flag_given = !c.residual.empty() || !c.loss.empty() ||
+                                !std::isnan(c.loss_scale) || !std::isnan(c.ph_sd) ||
+                                !c.ceres_start.empty();
+  if (k.estimator_kind == control::EstimatorKind::kThesis) {
+    if (ceres_flag_given) {
+      throw InputError(
+          "--residual, --loss, --loss-scale, --ph-sd and --ceres-start apply to --estimator "
+          "ceres only");
+    }
+    return;
+  }
+  estimation::EstimatorOptions& e = k.ceres;
+  e.weights = k.estimator.weights;  // --weights serves both estimators
+  try {
+    if (!c.residual.empty()) e.residual = estimation::ParseResidualKind(c.residual);
+    if (!c.loss.empty()) e.loss = estimation::ParseLossKind(c.loss);
+  } catch (const std::invalid_argument& err) {
+    throw InputError(std::string("--residual/--loss: ") + err.what());
+  }
+  if (c.ceres_start == "previous") {
+    e.start = estimation::StartKind::kGiven;
+  } else if (!c.ceres_start.empty() && c.ceres_start != "closed-form") {
+    throw InputError("--ceres-start '" + c.ceres_start + "'; choose closed-form or previous");
+  }
+  if (!std::isnan(c.loss_scale)) {
+    if (!(c.loss_scale > 0.0) || !std::isfinite(c.loss_scale)) {
+      std::ostringstream os;
+      os << "--loss-scale " << c.loss_scale << " must be finite and > 0";
+      throw InputError(os.str());
+    }
+    e.loss_scale = c.loss_scale;
+  }
+  if (!std::isnan(c.ph_sd)) {
+    RequireRange(c.ph_sd, 1e-6, 14.0, "--ph-sd", "pH");
+    e.ph_sd = c.ph_sd;
+  }
+}
+
 }  // namespace
 
 void AddRunConfigOptions(CLI::App& sub, RunConfig& c) {
@@ -83,6 +127,23 @@ void AddRunConfigOptions(CLI::App& sub, RunConfig& c) {
   sub.add_option("--split-filter", c.split_filter,
                  "computed split filter: split = f split + (1-f) splitn (code 0.6; text 0.99)")
       ->capture_default_str();
+  sub.add_option("--estimator", c.estimator,
+                 "parameter estimator: thesis (AdaptPar as printed) or ceres (weighted least "
+                 "squares with Ceres; a fit other than converged keeps the previous model)")
+      ->capture_default_str();
+  sub.add_option("--residual", c.residual,
+                 "ceres only: inverted (the thesis's S, default) or ph (model pH - reading, "
+                 "over --ph-sd)");
+  sub.add_option("--loss", c.loss, "ceres only: trivial (default), huber or cauchy");
+  sub.add_option("--loss-scale", c.loss_scale,
+                 "ceres only: robust loss scale, in residual units (sd for ph, L/mol for "
+                 "inverted); default 1");
+  sub.add_option("--ph-sd", c.ph_sd,
+                 "ceres only: sd of the filtered readings the ph residual divides by [pH]; "
+                 "default 0.0785584 = 0.12 * 0.6 / sqrt(1 - 0.4^2)");
+  sub.add_option("--ceres-start", c.ceres_start,
+                 "ceres only: closed-form (the inverted residual's 2x2 linear least squares, "
+                 "default) or previous (the controller's current model)");
 }
 
 RunSetup MakeRunSetup(const RunConfig& c) {
@@ -138,6 +199,7 @@ RunSetup MakeRunSetup(const RunConfig& c) {
     throw InputError("--ssinv-denominator '" + c.ssinv_denominator + "'; choose listing or correct");
   }
   o.duration_s = c.duration_s;
+  SetEstimator(c, o.controller);
   if (auto err = control::Validate(o)) throw InputError(*err);
   return s;
 }
@@ -155,8 +217,15 @@ nlohmann::ordered_json SummaryJson(const RunConfig& c,
   j["iae"] = s.iae;
   j["iae_0_1700"] = s.iae_0_1700;
   j["iae_true"] = s.iae_true;
+  j["estimator"] = control::ToString(setup.options.controller.estimator_kind);
   j["adaptpar_calls"] = s.adaptpar_calls;
   j["adaptpar_not_converged"] = s.adaptpar_not_converged;
+  j["fits"] = {{"total", s.fits.Total()},
+               {"converged", s.fits.converged},
+               {"on_bound", s.fits.on_bound},
+               {"rank_deficient", s.fits.rank_deficient},
+               {"failed", s.fits.failed},
+               {"kept_previous", s.fits.kept_previous}};
   j["parameterization_episodes"] = s.parameterization_episodes;
   j["control_instants"] = s.control_instants;
   j["passes"] = s.passes;
@@ -200,6 +269,19 @@ nlohmann::ordered_json SummaryJson(const RunConfig& c,
       {"ph_lag", setup.options.instruments.ph_lag},
       {"flow_lag", setup.options.instruments.flow_lag},
       {"ph_noise_sd", setup.options.instruments.ph_noise_sd}};
+  if (k.estimator_kind == control::EstimatorKind::kCeres) {
+    const estimation::EstimatorOptions& e = k.ceres;
+    j["settings"]["ceres"] = {
+        {"residual", estimation::ToString(e.residual)},
+        {"loss", estimation::ToString(e.loss)},
+        {"loss_scale", e.loss_scale},
+        {"ph_sd", e.ph_sd},
+        {"start", e.start == estimation::StartKind::kClosedForm ? "closed-form" : "previous"},
+        {"weights", e.weights},
+        {"af_bounds_mol_per_l", {e.bounds.af_min, e.bounds.af_max}},
+        {"dgf_bounds_cal_per_mol", {e.bounds.dgf_min, e.bounds.dgf_max}},
+        {"max_iterations", e.max_iterations}};
+  }
   return j;
 }
 

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <string>
 
 #include <CLI/CLI.hpp>
@@ -15,6 +16,9 @@ namespace pmbc::app {
 
 //! Settings of a run as given (strings parsed in MakeRunSetup, with errors naming the flag).
 struct RunConfig {
+  //! A numeric setting not given (its default applies).
+  static constexpr double kNotGiven = std::numeric_limits<double>::quiet_NaN();
+
   std::string scenario = "step";      //!< regulatory | step | ramp
   std::string engine = "thesis";      //!< thesis
   std::int64_t seed = 747;            //!< RANDOMIZE (747)
@@ -32,6 +36,13 @@ struct RunConfig {
   std::string ssinv_denominator = "listing";  //!< listing | correct
   double sv_threshold = static_cast<double>(0.175f);
   double split_filter = 0.6;
+  std::string estimator = "thesis";    //!< thesis | ceres
+  // Ceres estimator only ("" and NaN: not given, the default; an error with thesis):
+  std::string residual;               //!< inverted (default) | ph
+  std::string loss;                   //!< trivial (default) | huber | cauchy
+  double loss_scale = kNotGiven;      //!< robust loss scale a, residual units (default 1)
+  double ph_sd = kNotGiven;           //!< sd of the readings fitted [pH] (default 0.0785584)
+  std::string ceres_start;            //!< closed-form (default) | previous
   std::string csv_path;
   std::string summary_path;
   bool timing = false;
