@@ -1,0 +1,108 @@
+// The estimator flags of `pmbc run`: parsing into SupervisorOptions, input errors (exit 2),
+// and the summary's fit counts.
+#include <cstdlib>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include "cli_error.hpp"
+#include "run_config.hpp"
+
+namespace pmbc::app {
+namespace {
+
+TEST(RunConfigEstimator, DefaultIsTheThesisEstimator) {
+  const RunSetup s = MakeRunSetup(RunConfig{});
+  EXPECT_EQ(s.options.controller.estimator_kind, control::EstimatorKind::kThesis);
+}
+
+TEST(RunConfigEstimator, CeresFlagsReachTheEstimatorOptions) {
+  RunConfig c;
+  c.estimator = "ceres";
+  c.residual = "ph";
+  c.loss = "cauchy";
+  c.loss_scale = 2.5;
+  c.ph_sd = 0.12;
+  c.ceres_start = "previous";
+  c.weights = "0.25,0.25,0.5";
+  const RunSetup s = MakeRunSetup(c);
+  const estimation::EstimatorOptions& e = s.options.controller.ceres;
+  EXPECT_EQ(s.options.controller.estimator_kind, control::EstimatorKind::kCeres);
+  EXPECT_EQ(e.residual, estimation::ResidualKind::kPh);
+  EXPECT_EQ(e.loss, estimation::LossKind::kCauchy);
+  EXPECT_EQ(e.loss_scale, 2.5);
+  EXPECT_EQ(e.ph_sd, 0.12);
+  EXPECT_EQ(e.start, estimation::StartKind::kGiven);
+  EXPECT_EQ(e.weights[2], 0.5);
+}
+
+TEST(RunConfigEstimator, CeresDefaultsAreTheEstimatorOptionsDefaults) {
+  RunConfig c;
+  c.estimator = "ceres";
+  const RunSetup s = MakeRunSetup(c);
+  const estimation::EstimatorOptions& e = s.options.controller.ceres;
+  const estimation::EstimatorOptions d;
+  EXPECT_EQ(e.residual, d.residual);
+  EXPECT_EQ(e.loss, d.loss);
+  EXPECT_EQ(e.loss_scale, d.loss_scale);
+  EXPECT_EQ(e.ph_sd, d.ph_sd);
+  EXPECT_EQ(e.start, d.start);
+}
+
+TEST(RunConfigEstimator, BadValuesAreInputErrors) {
+  const auto setup = [](auto change) {
+    RunConfig c;
+    c.estimator = "ceres";
+    change(c);
+    return MakeRunSetup(c);
+  };
+  EXPECT_THROW(setup([](RunConfig& c) { c.estimator = "kalman"; }), InputError);
+  EXPECT_THROW(setup([](RunConfig& c) { c.residual = "pH"; }), InputError);
+  EXPECT_THROW(setup([](RunConfig& c) { c.loss = "l1"; }), InputError);
+  EXPECT_THROW(setup([](RunConfig& c) { c.loss_scale = 0.0; }), InputError);
+  EXPECT_THROW(setup([](RunConfig& c) { c.ph_sd = -0.1; }), InputError);
+  EXPECT_THROW(setup([](RunConfig& c) { c.ceres_start = "warm"; }), InputError);
+}
+
+TEST(RunConfigEstimator, CeresFlagsWithTheThesisEstimatorAreInputErrors) {
+  RunConfig c;
+  c.residual = "ph";  // estimator stays thesis
+  EXPECT_THROW(MakeRunSetup(c), InputError);
+  c = {};
+  c.ph_sd = 0.1;
+  EXPECT_THROW(MakeRunSetup(c), InputError);
+}
+
+TEST(RunConfigEstimator, SummaryCountsFitsByOutcome) {
+  RunConfig c;
+  c.estimator = "ceres";
+  const RunSetup s = MakeRunSetup(c);
+  control::ClosedLoopSummary sum;
+  sum.fits = {.converged = 7, .on_bound = 2, .rank_deficient = 1, .failed = 3, .kept_previous = 6};
+  const nlohmann::ordered_json j = SummaryJson(c, s, sum);
+  EXPECT_EQ(j["estimator"], "ceres");
+  EXPECT_EQ(j["fits"]["total"], 13);
+  EXPECT_EQ(j["fits"]["converged"], 7);
+  EXPECT_EQ(j["fits"]["on_bound"], 2);
+  EXPECT_EQ(j["fits"]["rank_deficient"], 1);
+  EXPECT_EQ(j["fits"]["failed"], 3);
+  EXPECT_EQ(j["fits"]["kept_previous"], 6);
+  EXPECT_EQ(j["settings"]["ceres"]["residual"], "inverted");
+}
+
+int ExitCode(const std::string& args) {
+  const std::string cmd = std::string(PMBC_EXE) + " " + args + " > /dev/null 2>&1";
+  const int status = std::system(cmd.c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+TEST(RunConfigEstimator, CommandLineInputErrorsExitWith2) {
+  EXPECT_EQ(ExitCode("run --duration 2 --residual ph"), kExitUsage);
+  EXPECT_EQ(ExitCode("run --duration 2 --estimator ceres --loss l1"), kExitUsage);
+  EXPECT_EQ(ExitCode("run --duration 2 --estimator nope"), kExitUsage);
+  EXPECT_EQ(ExitCode("run --duration 2 --estimator ceres --residual ph --loss huber"), kExitOk);
+}
+
+}  // namespace
+}  // namespace pmbc::app
