@@ -4,3 +4,11 @@ foreach(src ${bm_sources})
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE pmbc_control benchmark::benchmark)
 endforeach()
+
+# Accuracy studies: separate executables that write CSV (STYLE 10), no timing.
+file(GLOB accuracy_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/accuracy_*.cpp)
+foreach(src ${accuracy_sources})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE pmbc_control)
+endforeach()
