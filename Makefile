@@ -26,6 +26,7 @@ test: build
 
 bench: build
 	$(BUILD_DIR)/benchmarks/bm_closed_loop
+	$(BUILD_DIR)/benchmarks/bm_estimator
 
 clean:
 	rm -rf $(BUILD_DIR)
