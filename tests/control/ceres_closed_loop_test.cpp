@@ -70,6 +70,11 @@ struct StoryCase {
   estimation::ResidualKind residual;
 };
 
+// Readable test names under ctest (gtest_discover_tests prints the parameter).
+void PrintTo(const StoryCase& c, std::ostream* os) {
+  *os << c.seed << "_" << estimation::ToString(c.residual);
+}
+
 class CeresStepStory : public ::testing::TestWithParam<StoryCase> {};
 
 TEST_P(CeresStepStory, UpsetsAt400sAnd1200sAreRegainedAsWithTheThesisEstimator) {

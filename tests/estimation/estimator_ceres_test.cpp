@@ -77,6 +77,11 @@ struct Case {
   double bf_lpm;
 };
 
+// Readable test names under ctest (gtest_discover_tests prints the parameter).
+void PrintTo(const Case& c, std::ostream* os) {
+  *os << "af" << c.truth.af << "_dgf" << c.truth.dgf << "_bf" << c.bf_lpm;
+}
+
 class ExactRecovery : public ::testing::TestWithParam<Case> {};
 
 TEST_P(ExactRecovery, InvertedResidualRecoversKnownParameters) {
@@ -183,6 +188,10 @@ struct McCase {
   FictitiousAcid truth;
   double bf_lpm;
 };
+
+void PrintTo(const McCase& c, std::ostream* os) {
+  *os << "af" << c.truth.af << "_dgf" << c.truth.dgf << "_bf" << c.bf_lpm;
+}
 
 class StandardErrors : public ::testing::TestWithParam<McCase> {};
 
