@@ -437,8 +437,10 @@ EstimationResult Estimate(const EstimationData& data,
   std::array<int, 2> side = BoundSides(f.x, box, o.bound_tolerance);
   const bool phase1_usable = Solved(summary) || summary.termination_type == ceres::NO_CONVERGENCE;
   if (phase1_usable && (side[0] != 0 || side[1] != 0)) {
-    // Phase 2: hold the coordinates on their bounds, solve for the rest.
-    if (side[0] == 0 || side[1] == 0) {
+    // Phase 2: hold the coordinates on their bounds, solve for the rest (nothing is left to
+    // solve for in a corner).
+    const bool corner = side[0] != 0 && side[1] != 0;
+    if (!corner) {
       const int held = side[0] != 0 ? 0 : 1;
       f.hold = std::make_unique<ceres::SubsetManifold>(2, std::vector<int>{held});
       f.problem.SetManifold(f.x.data(), f.hold.get());
@@ -455,12 +457,15 @@ EstimationResult Estimate(const EstimationData& data,
     for (std::size_t j = 0; evaluated && j < 2; ++j) {
       if ((side[j] < 0 && g[j] < 0.0) || (side[j] > 0 && g[j] > 0.0)) kkt = false;
     }
-    if (evaluated && !kkt && Solved(summary)) {
+    const bool held_solved = corner || Solved(summary);
+    if (evaluated && !kkt && held_solved) {
       // Phase 3: the bound was passed through, not held: the whole box again.
       summary = RunSolver(f, o, nullptr);
       r.iterations += summary.num_successful_steps + summary.num_unsuccessful_steps;
+    } else if (evaluated && kkt && held_solved) {
+      summary.termination_type = ceres::CONVERGENCE;  // a KKT point on the bound
+      summary.final_cost = c;
     }
-    if (evaluated && Solved(summary)) summary.termination_type = ceres::CONVERGENCE;
   }
 
   r.termination = ceres::TerminationTypeToString(summary.termination_type);
