@@ -32,7 +32,14 @@ const std::vector<RunFlag>& RunFlags() {
       {"--trigger", "trigger.kind", "parameterization trigger: 1 (every steady instant) or 2", false},
       {"--sv-threshold", "trigger.sv_threshold",
        "steady-state threshold on sv [pH] (code 0.175 single; text 0.18)", false},
-      {"--weights", "estimator.weights", "AdaptPar weights of influent,midpoint,effluent (a,b,c)", false},
+      {"--weights", "estimator.weights", "weights of influent,midpoint,effluent (a,b,c), both estimators", false},
+      {"--estimator", "estimator.kind",
+       "parameter estimator: thesis (AdaptPar as printed) or ceres (weighted least squares)", false},
+      {"--residual", "estimator.residual", "ceres only: inverted (the thesis's S, default) or ph", false},
+      {"--loss", "estimator.loss", "ceres only: trivial (default), huber or cauchy", false},
+      {"--loss-scale", "estimator.loss_scale", "ceres only: robust loss scale, residual units (1)", false},
+      {"--ph-sd", "estimator.ph_sd", "ceres only: sd of the filtered readings [pH] (0.0785584)", false},
+      {"--ceres-start", "estimator.start", "ceres only: closed-form (default) or previous", false},
       {"--blender", "plant.blender", "add the finishing blender of section 6.4 after mixer 2", true},
   };
   return flags;
@@ -75,6 +82,13 @@ RunSetup MakeRunSetup(const RunConfig& c) {
     }
     SetScenarioKeyFromText(sc, f.key, text, f.flag);
   }
+  if (sc.options.controller.estimator_kind == control::EstimatorKind::kThesis) {
+    for (const char* flag : {"--residual", "--loss", "--loss-scale", "--ph-sd", "--ceres-start"}) {
+      if (c.given.count(flag) > 0) {
+        throw InputError(std::string(flag) + " applies to --estimator ceres only");
+      }
+    }
+  }
   FinishScenario(sc);
   if (auto err = control::Validate(sc.options)) throw InputError(*err);
   return setup;
@@ -96,9 +110,16 @@ nlohmann::ordered_json SummaryJson(const RunConfig& c,
   j["iae"] = s.iae;
   j["iae_0_1700"] = s.iae_0_1700;
   j["iae_true"] = s.iae_true;
+  j["estimator"] = control::ToString(sc.options.controller.estimator_kind);
   j["adaptpar_calls"] = s.adaptpar_calls;
   j["adaptpar_not_converged"] = s.adaptpar_not_converged;
   j["parameterization_episodes"] = s.parameterization_episodes;
+  j["fits"] = {{"total", s.fits.Total()},
+               {"converged", s.fits.converged},
+               {"on_bound", s.fits.on_bound},
+               {"rank_deficient", s.fits.rank_deficient},
+               {"failed", s.fits.failed},
+               {"kept_previous", s.fits.kept_previous}};
   j["control_instants"] = s.control_instants;
   j["passes"] = s.passes;
   j["base_used_l"] = s.base_used_l;

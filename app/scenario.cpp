@@ -427,12 +427,47 @@ std::vector<Key> MakeKeys() {
   k.push_back(Num("trigger", "vf_initial", "pH^2", "PMBC.BAS: vf=0.15D0", "filtered variance at t = 0", 0.0,
                   100.0, [trg](Scenario& s) -> double& { return trg(s).vf_initial; }));
   // [estimator]
-  k.push_back(Str("estimator", "kind", "PMBC.BAS AdaptPar", "parameter estimator", {"thesis"},
-                  [](Scenario&, const std::string&) {}, [](const Scenario&) { return std::string("thesis"); }));
+  k.push_back(Str("estimator", "kind", "PMBC.BAS AdaptPar; docs/estimation.md (ceres)",
+                  "thesis (AdaptPar as printed) or ceres (weighted least squares, bounds, covariance)",
+                  {"thesis", "ceres"},
+                  [](Scenario& s, const std::string& v) {
+                    s.options.controller.estimator_kind = control::ParseEstimatorKind(v);
+                  },
+                  [](const Scenario& s) { return control::ToString(s.options.controller.estimator_kind); }));
+  k.push_back(Str("estimator", "residual", "W89 App. F (inverted); docs/estimation.md (ph)",
+                  "ceres: inverted (the thesis's S) or ph (model pH - reading, over ph_sd)",
+                  {"inverted", "ph"},
+                  [](Scenario& s, const std::string& v) {
+                    s.options.controller.ceres.residual = estimation::ParseResidualKind(v);
+                  },
+                  [](const Scenario& s) { return estimation::ToString(s.options.controller.ceres.residual); }));
+  k.push_back(Str("estimator", "loss", "docs/estimation.md", "ceres: trivial, huber or cauchy",
+                  {"trivial", "huber", "cauchy"},
+                  [](Scenario& s, const std::string& v) {
+                    s.options.controller.ceres.loss = estimation::ParseLossKind(v);
+                  },
+                  [](const Scenario& s) { return estimation::ToString(s.options.controller.ceres.loss); }));
+  k.push_back(Num("estimator", "loss_scale", "residual units", "docs/estimation.md",
+                  "ceres: robust loss scale a", 1e-12, 1e12,
+                  [ctl](Scenario& s) -> double& { return ctl(s).ceres.loss_scale; }));
+  k.push_back(Num("estimator", "ph_sd", "pH", "0.12 0.6 / sqrt(1 - 0.16): the filtered readings' sd",
+                  "ceres, ph residual: sd of the readings fitted", 1e-6, 14.0,
+                  [ctl](Scenario& s) -> double& { return ctl(s).ceres.ph_sd; }));
+  k.push_back(Str("estimator", "start", "docs/estimation.md",
+                  "ceres: closed-form (2x2 weighted linear least squares) or previous (the model in force)",
+                  {"closed-form", "previous"},
+                  [](Scenario& s, const std::string& v) {
+                    s.options.controller.ceres.start =
+                        v == "previous" ? estimation::StartKind::kGiven : estimation::StartKind::kClosedForm;
+                  },
+                  [](const Scenario& s) {
+                    return s.options.controller.ceres.start == estimation::StartKind::kClosedForm
+                               ? std::string("closed-form") : std::string("previous");
+                  }));
   {
     Key w{.section = "estimator", .name = "weights", .type = ValueType::kNumbers,
           .source = "PMBC.BAS: wf=0.333333D0; W89 6.8: 0.25/0.25/0.5, 0.1/0.4/0.5",
-          .doc = "weights of influent, midpoint, effluent", .min = 0.0, .max = kInf, .length = 3};
+          .doc = "weights of influent, midpoint, effluent (both estimators)", .min = 0.0, .max = kInf, .length = 3};
     w.set = [](Scenario& s, const Value& v) {
       if (v.numbers[0] + v.numbers[1] + v.numbers[2] <= 0.0) throw InputError("at least one weight must be > 0");
       s.options.controller.estimator.weights = {v.numbers[0], v.numbers[1], v.numbers[2]};
@@ -442,7 +477,7 @@ std::vector<Key> MakeKeys() {
   }
   {
     Key it{.section = "estimator", .name = "max_iterations", .type = ValueType::kInteger,
-           .source = "PMBC.BAS AdaptPar: FOR i = 1 TO 75", .doc = "Newton iterations on Af", .min = 1,
+           .source = "PMBC.BAS AdaptPar: FOR i = 1 TO 75", .doc = "thesis: Newton iterations on Af", .min = 1,
            .max = 1e6};
     it.set = [](Scenario& s, const Value& v) {
       s.options.controller.estimator.max_iterations = static_cast<int>(v.integer);
@@ -450,7 +485,7 @@ std::vector<Key> MakeKeys() {
     it.get = [](const Scenario& s) { return nlohmann::ordered_json(s.options.controller.estimator.max_iterations); };
     k.push_back(it);
   }
-  k.push_back(Num("estimator", "tolerance", "mol/L", "PMBC.BAS AdaptPar: 1D-12", "stop when |dAf| is below",
+  k.push_back(Num("estimator", "tolerance", "mol/L", "PMBC.BAS AdaptPar: 1D-12", "thesis: stop when |dAf| is below",
                   0.0, 1.0, [ctl](Scenario& s) -> double& { return ctl(s).estimator.tolerance; }));
   // [pi]
   auto pi = [](Scenario& s) -> control::PiOptions& { return s.options.pi; };
@@ -596,6 +631,8 @@ void SetRampReading(Scenario& s, const std::string& reading) {
 }
 
 void FinishScenario(Scenario& s) {
+  // One set of weights serves both estimators (Ceres normalises them to mean 1).
+  s.options.controller.ceres.weights = s.options.controller.estimator.weights;
   s.options.pi.setpoint_ph = s.options.controller.setpoint_ph;
   s.options.pi.split = s.options.controller.split.fixed;
   s.options.pi.period_s = s.options.controller.gmc.period_s;

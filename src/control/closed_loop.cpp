@@ -156,6 +156,7 @@ ClosedLoopSummary RunClosedLoop(const ClosedLoopOptions& o,
   }
   sum.adaptpar_calls = controller->counters().adaptpar_calls;
   sum.adaptpar_not_converged = controller->counters().adaptpar_not_converged;
+  sum.fits = controller->counters().fits;
   sum.base_used_mol = sum.base_used_l * o.plant.base_concentration;
   sum.engine = engine->stats();
   return sum;

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "estimation/base_balance.hpp"
+#include "estimation/estimator_ceres.hpp"
 
 namespace pmbc::control {
 
@@ -33,10 +34,23 @@ struct ControllerStep {
   double ph_ss_target = std::numeric_limits<double>::quiet_NaN();  //!< GMC target [pH]
 };
 
+//! Fits by outcome over a run. The thesis estimator's outcomes: not converged in 75
+//! iterations is kFailed, exp(dGf/RT) raised to 1 is kOnBound (dGf's lower bound 0).
+struct FitCounts {
+  int converged = 0;
+  int on_bound = 0;
+  int rank_deficient = 0;
+  int failed = 0;
+  int kept_previous = 0;  //!< fits not used: the previous (Af, dGf) was kept (Ceres only)
+  int Total() const { return converged + on_bound + rank_deficient + failed; }
+  void Count(estimation::EstimationStatus status);
+};
+
 //! Counters over a run.
 struct ControllerCounters {
-  int adaptpar_calls = 0;          //!< parameterizations [-]
+  int adaptpar_calls = 0;          //!< AdaptPar calls (thesis estimator) [-]
   int adaptpar_not_converged = 0;  //!< of which the thesis's Newton did not converge [-]
+  FitCounts fits;                  //!< parameterizations by outcome, either estimator
 };
 
 //! A controller driven once per 0.2 s pass by the closed loop.

@@ -11,10 +11,22 @@
 #include "control/reparam_trigger.hpp"
 #include "control/split.hpp"
 #include "estimation/base_balance.hpp"
+#include "estimation/estimator_ceres.hpp"
 #include "estimation/estimator_thesis.hpp"
 #include "estimation/fictitious_acid.hpp"
 
 namespace pmbc::control {
+
+//! Which estimator re-parameterizes the fictitious acid when the trigger fires.
+enum class EstimatorKind {
+  kThesis,  //!< AdaptPar as printed; its result is used as the listing uses it [PMBC.BAS]
+  kCeres,   //!< estimation::Estimate; only kConverged fits replace the model
+};
+
+//! Parses "thesis" or "ceres"; throws std::invalid_argument naming the choices.
+EstimatorKind ParseEstimatorKind(const std::string& name);
+std::string ToString(EstimatorKind kind);
+
 
 //! Every setting of the controller; defaults are the base-case controller of section 6.1.
 struct SupervisorOptions {
@@ -22,7 +34,9 @@ struct SupervisorOptions {
   GmcOptions gmc;
   TriggerOptions trigger;
   SplitOptions split;
-  estimation::ThesisEstimatorOptions estimator;
+  EstimatorKind estimator_kind = EstimatorKind::kThesis;
+  estimation::ThesisEstimatorOptions estimator;  //!< AdaptPar's settings (kThesis)
+  estimation::EstimatorOptions ceres;            //!< the Ceres estimator's (kCeres)
   estimation::BaseBalanceOptions base_balance;  //!< the controller's assumed V and bc
   estimation::SsinvDenominator ssinv_denominator = estimation::SsinvDenominator::kListing;
   double base_flow_max_lpm = 1.5;  //!< clip of BF_sp to [0, 1.5] [L/min]
@@ -48,7 +62,9 @@ class Supervisor final : public Controller {
                       const estimation::BaseEstimates& base) override;
   double split() const override { return split_; }  //!< the split in force [-]
   ControllerCounters counters() const override {
-    return {.adaptpar_calls = adaptpar_calls_, .adaptpar_not_converged = adaptpar_not_converged_};
+    return {.adaptpar_calls = adaptpar_calls_,
+            .adaptpar_not_converged = adaptpar_not_converged_,
+            .fits = fits_};
   }
 
   double setpoint_lpm() const { return ebfsp_; }    //!< ebfsp, the base flow set point [L/min]
@@ -56,6 +72,7 @@ class Supervisor final : public Controller {
   const SteadyStateFilter& filter() const { return filter_; }
   double ph_ss_target() const { return phss_; }     //!< last GMC target [pH]
   double error_integral() const { return eint_; }   //!< [pH s]
+  const FitCounts& fit_counts() const { return fits_; }   //!< either estimator
 
  private:
   //! The re-parameterization decision at a control instant (trigger 1 or 2, chapter 7).
@@ -76,6 +93,7 @@ class Supervisor final : public Controller {
   bool outside_band_ = false;     //!< the filtered effluent was outside setpoint +- band
   int adaptpar_calls_ = 0;
   int adaptpar_not_converged_ = 0;
+  FitCounts fits_;
 };
 
 }  // namespace pmbc::control
