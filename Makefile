@@ -5,7 +5,7 @@ BUILD_DIR ?= build
 JOBS ?= 2
 CMAKE_FLAGS ?=
 
-.PHONY: all deps build run test bench clean
+.PHONY: all deps build run test bench fuzz clean
 
 all: build
 
@@ -27,6 +27,22 @@ test: build
 bench: build
 	$(BUILD_DIR)/benchmarks/bm_closed_loop
 	$(BUILD_DIR)/benchmarks/bm_estimator
+
+# Fuzzing: each libFuzzer target for FUZZ_SECONDS (clang, ASan + UBSan). Inputs that crash
+# are written to tests/fuzz/regressions/<target>/, where the test suite replays them.
+FUZZ_SECONDS ?= 60
+FUZZ_DIR ?= build-fuzz
+fuzz: deps
+	CXX=clang++ CC=clang cmake -S . -B $(FUZZ_DIR) -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+	  -DPMBC_FUZZ=ON -DPMBC_SANITIZE=ON -DPMBC_BUILD_TESTS=OFF -DPMBC_BUILD_BENCHMARKS=OFF
+	cmake --build $(FUZZ_DIR) -j$(JOBS) --target fuzz_scenario fuzz_csv fuzz_equilibrium
+	@for t in scenario csv equilibrium; do \
+	  mkdir -p $(FUZZ_DIR)/corpus/$$t; \
+	  echo "== fuzz_$$t for $(FUZZ_SECONDS) s"; \
+	  $(FUZZ_DIR)/tests/fuzz/fuzz_$$t -max_total_time=$(FUZZ_SECONDS) -print_final_stats=1 \
+	    -artifact_prefix=tests/fuzz/regressions/$$t/ $(FUZZ_DIR)/corpus/$$t tests/fuzz/regressions/$$t \
+	    || exit 1; \
+	done
 
 clean:
 	rm -rf $(BUILD_DIR)
