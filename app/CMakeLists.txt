@@ -5,13 +5,22 @@ add_library(pmbc_app
   cmd_titrate.cpp
   cmd_run.cpp
   cmd_scenario_keys.cpp
+  cmd_batch.cpp
+  cmd_report.cpp
+  golden.cpp
+  measures.cpp
+  progress.cpp
+  report.cpp
+  results_db.cpp
+  stats.cpp
+  study.cpp
   run_config.cpp
   scenario.cpp
 )
 target_include_directories(pmbc_app PUBLIC ${PROJECT_SOURCE_DIR}/app ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(pmbc_app PUBLIC pmbc_control pmbc_estimation pmbc_model CLI11::CLI11
                                       nlohmann_json::nlohmann_json
-                                      tomlplusplus::tomlplusplus)
+                                      tomlplusplus::tomlplusplus SQLite::SQLite3 Threads::Threads)
 target_compile_definitions(pmbc_app PUBLIC PMBC_VERSION="${PROJECT_VERSION}")
 
 add_executable(pmbc main.cpp)

@@ -11,6 +11,7 @@ enum ExitCode : int {
   kExitOk = 0,
   kExitFailed = 1,       //!< a run that failed numerically
   kExitUsage = 2,        //!< usage and input errors (bad flag, bad file, bad value)
+  kExitRegression = 3,   //!< pmbc batch --compare: a number moved against the golden file
 };
 
 //! A usage or input error: what is wrong, where, and how to fix it. Exit code 2.

@@ -15,5 +15,7 @@ void AddSpeciateCommand(CLI::App& app, CommandAction& action);
 void AddTitrateCommand(CLI::App& app, CommandAction& action);
 void AddRunCommand(CLI::App& app, CommandAction& action);
 void AddScenarioKeysCommand(CLI::App& app, CommandAction& action);
+void AddBatchCommand(CLI::App& app, CommandAction& action);
+void AddReportCommand(CLI::App& app, CommandAction& action);
 
 }  // namespace pmbc::app

@@ -20,6 +20,8 @@ int main(int argc, char** argv) {
   AddTitrateCommand(app, action);
   AddRunCommand(app, action);
   AddScenarioKeysCommand(app, action);
+  AddBatchCommand(app, action);
+  AddReportCommand(app, action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -9,6 +9,7 @@ packages=(
   libsundials-dev libceres-dev libeigen3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev libtomlplusplus-dev nlohmann-json3-dev
+  libsqlite3-dev
 )
 
 missing=()

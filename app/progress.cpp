@@ -1,0 +1,81 @@
+#include "progress.hpp"
+
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+
+#include "cli_error.hpp"
+
+namespace pmbc::app {
+namespace {
+
+std::string Clock(double s) {
+  if (!std::isfinite(s) || s < 0) return "?";
+  const long long total = std::llround(s);
+  char buf[32];
+  if (total >= 3600) {
+    std::snprintf(buf, sizeof buf, "%lld:%02lld:%02lld", total / 3600, total / 60 % 60, total % 60);
+  } else {
+    std::snprintf(buf, sizeof buf, "%lld:%02lld", total / 60, total % 60);
+  }
+  return buf;
+}
+
+}  // namespace
+
+ProgressMode ParseProgressMode(const std::string& text) {
+  if (text == "auto") return ProgressMode::kAuto;
+  if (text == "bar") return ProgressMode::kBar;
+  if (text == "lines") return ProgressMode::kLines;
+  if (text == "none") return ProgressMode::kNone;
+  throw InputError("--progress '" + text + "': choose auto, bar, lines or none");
+}
+
+Progress::Progress(int total, ProgressMode mode) : total_(total), mode_(mode) {
+  if (mode_ == ProgressMode::kAuto) mode_ = ::isatty(STDERR_FILENO) ? ProgressMode::kBar : ProgressMode::kLines;
+  start_ = last_draw_ = std::chrono::steady_clock::now();
+}
+
+std::string Progress::Text(int done, int total, int failed, double elapsed_s) {
+  char buf[160];
+  const double rate = elapsed_s > 0 ? done / elapsed_s : 0.0;
+  const double left = rate > 0 ? (total - done) / rate : NAN;
+  std::snprintf(buf, sizeof buf, "%d/%d cases  %.3g cases/s  about %s left", done, total, rate,
+                done == total ? "0:00" : Clock(left).c_str());
+  std::string s = buf;
+  if (failed > 0) s += "  (" + std::to_string(failed) + " failed)";
+  return s;
+}
+
+void Progress::Update(int done, int failed) {
+  if (mode_ == ProgressMode::kNone || total_ <= 0) return;
+  const auto now = std::chrono::steady_clock::now();
+  const double elapsed = std::chrono::duration<double>(now - start_).count();
+  if (mode_ == ProgressMode::kBar) {
+    if (done < total_ && now - last_draw_ < std::chrono::milliseconds(100)) return;
+    last_draw_ = now;
+    constexpr int kWidth = 30;
+    const int filled = static_cast<int>(static_cast<long long>(kWidth) * done / total_);
+    std::string bar(static_cast<std::size_t>(filled), '#');
+    bar += std::string(static_cast<std::size_t>(kWidth - filled), '-');
+    std::cerr << "\rpmbc batch: [" << bar << "] " << Text(done, total_, failed, elapsed) << "\x1b[K" << std::flush;
+    drawn_ = true;
+    return;
+  }
+  // Lines: one at every tenth of the cases.
+  bool print = false;
+  while (next_line_decile_ <= 10 && static_cast<long long>(done) * 10 >= static_cast<long long>(next_line_decile_) * total_) {
+    ++next_line_decile_;
+    print = true;
+  }
+  if (print) std::cerr << "pmbc batch: " << Text(done, total_, failed, elapsed) << "\n" << std::flush;
+}
+
+void Progress::Finish() {
+  if (drawn_) std::cerr << "\n" << std::flush;
+  drawn_ = false;
+}
+
+}  // namespace pmbc::app
