@@ -15,6 +15,7 @@
 #include "cli_error.hpp"
 #include "cli_test_util.hpp"
 #include "control/closed_loop.hpp"
+#include "measures.hpp"
 #include "model/random.hpp"
 
 namespace pmbc::app {
@@ -235,6 +236,13 @@ TEST(Study, EveryShippedStudyParses) {
   EXPECT_EQ(t65.cases.size(), 20u);
   EXPECT_EQ(t65.seeds, (std::vector<std::int64_t>{137, 747, 274, 3117}));
   EXPECT_EQ(t65.rng, model::RandomKind::kQBasic);
+}
+
+TEST(Study, DocsNameEveryMeasureAndShortcut) {
+  const std::string doc = cli_test::ReadText(fs::path(PMBC_SOURCE_DIR) / "docs" / "batch.md");
+  ASSERT_FALSE(doc.empty());
+  for (const Measure& m : Measures()) EXPECT_TRUE(Contains(doc, "`" + m.name + "`")) << m.name;
+  for (const auto& [name, keys] : StudyShortcuts()) EXPECT_TRUE(Contains(doc, "| `" + name + "` |")) << name;
 }
 
 }  // namespace
