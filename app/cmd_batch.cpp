@@ -93,7 +93,7 @@ Outcome RunCase(const Study& st, const StudyCase& c, int worker, int jobs) {
     const nlohmann::ordered_json j = SummaryJson(cfg, setup, s);
     r.summary = j.dump();
     for (const Measure& m : Measures()) r.measures.push_back(MeasureValue(j, m));
-    o.timing.plant_s = s.passes * 0.2;
+    o.timing.plant_s = s.passes * setup.options().plant.dt_s;  // simulated plant time
     for (const char* key : {"iae", "iae_0_1700", "iae_true"}) {
       if (!MeasureValue(j, *FindMeasure(key))) {
         r.ok = false;
