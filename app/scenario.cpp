@@ -249,7 +249,7 @@ std::vector<Key> MakeKeys() {
   for (const auto& [name, unit, field] : b2) {
     k.push_back(Num("disturbances", name, unit, "PMBC.BAS: CALL DFT (..., b3, b2, ...)",
                     "drift gain: dist += b2 drift (0 switches the drift off)", 0.0, kInf,
-                    [field](Scenario& s) -> double& { return s.options.disturbances.*field; }));
+                    [field = field](Scenario& s) -> double& { return s.options.disturbances.*field; }));
   }
   // [plant]
   k.push_back(Num("plant", "mixer_volume_l", "L", "PMBC.BAS: vol=0.02D0; W89 6.5: 0.0221 (mismatch)",
