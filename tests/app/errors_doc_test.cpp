@@ -1,0 +1,80 @@
+// docs/errors.md's table is what the program does: each row's command, run in a scratch
+// folder holding a copy of tests/data/errors, exits with the row's code, prints the row's first
+// line on standard error, and leaves no file behind.
+#include <filesystem>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "cli_test_util.hpp"
+
+namespace pmbc::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Row {
+  std::string command, message;
+  int exit_code = -1;
+};
+
+// Cells of a Markdown table row "| a | `b` | 2 | `c` |", backticks removed.
+std::vector<std::string> Cells(const std::string& line) {
+  std::vector<std::string> cells;
+  std::string cell;
+  bool in_code = false;
+  for (std::size_t i = 1; i < line.size(); ++i) {
+    const char ch = line[i];
+    if (ch == '`') {
+      in_code = !in_code;
+    } else if (ch == '|' && !in_code) {
+      const auto b = cell.find_first_not_of(' ');
+      const auto e = cell.find_last_not_of(' ');
+      cells.push_back(b == std::string::npos ? "" : cell.substr(b, e - b + 1));
+      cell.clear();
+    } else {
+      cell += ch;
+    }
+  }
+  return cells;
+}
+
+std::vector<Row> ErrorRows() {
+  const std::string doc = cli_test::ReadText(fs::path(PMBC_SOURCE_DIR) / "docs" / "errors.md");
+  std::vector<Row> rows;
+  bool in_table = false;
+  for (const std::string& line : cli_test::SplitLines(doc)) {
+    if (line.rfind("| input | command |", 0) == 0) {
+      in_table = true;
+      continue;
+    }
+    if (!in_table || line.rfind("|---", 0) == 0) continue;
+    if (line.empty() || line[0] != '|') break;
+    const auto c = Cells(line);
+    if (c.size() < 4 || c[1].rfind("pmbc ", 0) != 0) continue;
+    rows.push_back({c[1].substr(5), c[3], std::stoi(c[2])});
+  }
+  return rows;
+}
+
+TEST(ErrorsDoc, EveryRowIsWhatThePmbcBinaryDoes) {
+  const auto rows = ErrorRows();
+  ASSERT_GE(rows.size(), 20u);
+  for (const Row& row : rows) {
+    SCOPED_TRACE(row.command);
+    cli_test::ScratchDir dir;
+    fs::create_directories(dir / "tests" / "data");
+    fs::copy(fs::path(PMBC_SOURCE_DIR) / "tests" / "data" / "errors", dir / "tests" / "data" / "errors");
+    const auto r = cli_test::RunPmbc(dir, row.command);
+    EXPECT_EQ(r.exit_code, row.exit_code);
+    const auto lines = cli_test::SplitLines(r.err);
+    ASSERT_FALSE(lines.empty());
+    EXPECT_EQ(lines.front(), row.message);
+    EXPECT_EQ(dir.WorkEntries(), std::vector<std::string>{"tests"});
+  }
+}
+
+}  // namespace
+}  // namespace pmbc::app
