@@ -58,6 +58,15 @@ SpeciationResult SolveSpeciationK(const Composition& c,
   //   h_lo = Kw / (eps + gamma + 1) gives F <= h_lo - alpha - 1 < 0 (x >= -gamma).
   double p_lo = -std::log10(c.strong_acid + c.weak_acid + 1.0);
   double p_hi = -std::log10(kw / (c.base + c.salt + 1.0));
+  // Far outside chemistry (e.g. 1e308 mol/L of base with a subnormal Kw, found by fuzzing)
+  // the bracket itself over- or underflows: refuse such input rather than return a NaN pH.
+  if (!std::isfinite(p_lo) || !std::isfinite(p_hi) || !(p_lo < p_hi)) {
+    std::ostringstream os;
+    os << "SolveSpeciation: the pH bracket [" << p_lo << ", " << p_hi
+       << "] is not finite for Kw = " << kw << " (mol/L)^2 and base + salt = " << c.base + c.salt
+       << " mol/L; the input is outside the range double precision can solve";
+    throw std::invalid_argument(os.str());
+  }
 
   double p = options.ph_guess;
   if (!(p > p_lo && p < p_hi)) p = (7.0 > p_lo && 7.0 < p_hi) ? 7.0 : 0.5 * (p_lo + p_hi);
