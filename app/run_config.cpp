@@ -133,6 +133,8 @@ nlohmann::ordered_json SummaryJson(const RunConfig& c,
   }
   j["samples_temperature_outside_273_333_k"] = s.samples_temperature_outside_fit;
   j["influent_concentration_clips"] = s.influent_clips;
+  j["setpoint_clips"] = s.setpoint_clips;
+  j["readings_ph_outside_0_14"] = s.readings_ph_outside_0_14;
   j["engine_counters"] = {{"steps", s.engine.steps},
                           {"newton_iterations", s.engine.newton_iterations},
                           {"newton_singular_restarts", s.engine.singular_restarts},

@@ -99,8 +99,15 @@ ClosedLoopSummary RunClosedLoop(const ClosedLoopOptions& o,
     // bfsp=ebfsp; CALL pictl(bfsp, bfc)
     bfc = model::ValveStep(bfc, step.setpoint_lpm, o.valve);
 
+    for (double reading : r.ph) {
+      if (!(reading >= 0.0 && reading <= 14.0)) {
+        ++sum.readings_ph_outside_0_14;
+        break;
+      }
+    }
     if (step.control_instant) {
       ++sum.control_instants;
+      if (step.setpoint_clipped) ++sum.setpoint_clips;
       // IF (time>200) THEN proIAE=proIAE+ABS(e)
       if (time > o.iae_start_s) {
         sum.iae += std::abs(step.error);

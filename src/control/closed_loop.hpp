@@ -91,6 +91,8 @@ struct ClosedLoopSummary {
   double blend_time_outside_one_s = 0.0;
   int samples_temperature_outside_fit = 0;  //!< passes with any T outside 273-333 K
   int influent_clips = 0;             //!< concentrations clipped at zero (count)
+  int setpoint_clips = 0;             //!< control instants whose BF_sp was clipped to 0 or max
+  int readings_ph_outside_0_14 = 0;   //!< passes with a pH reading outside 0-14 (e.g. a bias)
   model::EngineStats engine;
   //! The PI baseline's identified model and tuning (controller_kind = kPi only).
   std::optional<Fopdt> pi_model;

@@ -116,7 +116,9 @@ ControllerStep PiController::Step(double time_s,
     const double e = o_.setpoint_ph - in.ph_filtered[2];
     const double de = first_ ? 0.0 : e - e_prev_;
     first_ = false;
-    u_ = std::clamp(u_ + o_.kc * (de + o_.period_s / o_.ti_s * e), 0.0, o_.base_flow_max_lpm);
+    const double u = u_ + o_.kc * (de + o_.period_s / o_.ti_s * e);
+    u_ = std::clamp(u, 0.0, o_.base_flow_max_lpm);
+    step.setpoint_clipped = u_ != u;
     e_prev_ = e;
   }
   step.setpoint_lpm = u_;

@@ -131,8 +131,10 @@ ControllerStep Supervisor::Step(double time_s,
   const double delbfsp = std::abs(ebfsp_ - obfsp);
   if (ebfsp_ < 0.0) {
     ebfsp_ = 0.0;
+    step.setpoint_clipped = true;
   } else if (ebfsp_ > o_.base_flow_max_lpm) {
     ebfsp_ = o_.base_flow_max_lpm;
+    step.setpoint_clipped = true;
   }
   ratio_ = ebfsp_ / eafcf;
 
