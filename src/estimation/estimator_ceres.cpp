@@ -24,24 +24,66 @@ constexpr double kStartSingularRatio = 1e-12;
 //! Refused trial steps in a row before Ceres gives up (each one shrinks the trust region).
 constexpr int kMaxConsecutiveInvalidSteps = 40;
 
-// The data in the form the residuals take, for the fit's one temperature.
+// The readings in the form the residuals take, at the fit's reference temperature.
 struct Prepared {
-  double temperature_k = 298.0;
-  std::array<PointReading, kNumPoints> points{};
-  std::array<bool, kNumPoints> active{};  // positive weight
-  int m = 0;                              // active points
-  std::string error;                      // non-empty: the data cannot be fitted
+  double temperature_k = 298.0;       // T_ref: the parameter is pKa_f at this temperature
+  std::vector<PointReading> points;   // one per reading
+  std::vector<bool> active;           // positive weight
+  int m = 0;                          // active readings
+  std::string error;                  // non-empty: the data cannot be fitted
 };
 
 bool Finite(double x) { return std::isfinite(x); }
 
-Prepared Prepare(const EstimationData& d, const std::array<double, kNumPoints>& weights) {
+// `os` may already hold an error about the data as a whole (it is then the one reported);
+// `noun` names a reading in messages ("point" for the controller's three).
+Prepared PrepareReadings(std::span<const Observation> obs,
+                         double t_ref,
+                         std::ostringstream& os,
+                         const char* noun) {
   Prepared p;
+  p.temperature_k = t_ref;
+  double sum_w = 0.0;
+  for (const Observation& r : obs) sum_w += r.weight;
+  const double n = static_cast<double>(obs.size());
+  p.points.resize(obs.size());
+  p.active.resize(obs.size());
+  for (std::size_t k = 0; k < obs.size(); ++k) {
+    const Observation& r = obs[k];
+    p.active[k] = r.weight > 0.0;
+    if (!p.active[k]) continue;
+    ++p.m;
+    if (os.tellp() == 0 && (!Finite(r.ph) || !Finite(r.base) || r.base < 0.0)) {
+      os << "invalid data: " << noun << " " << k + 1 << " pH " << r.ph << ", base " << r.base
+         << " mol/L";
+    }
+    if (os.tellp() == 0 && (!(r.temperature_k > 0.0) || !Finite(r.temperature_k))) {
+      os << "invalid data: " << noun << " " << k + 1 << " temperature " << r.temperature_k
+         << " K";
+    }
+    if (os.tellp() == 0 && (!(r.dilution > 0.0) || !Finite(r.dilution))) {
+      os << "invalid data: " << noun << " " << k + 1 << " dilution " << r.dilution
+         << " must be > 0";
+    }
+    // w_i' = n w_i / sum_j w_j, applied as sqrt(w_i') r_i
+    p.points[k] = PointReading{.ph = r.ph,
+                               .base = r.base,
+                               .dilution = r.dilution,
+                               .kw = model::WaterIonProduct(r.temperature_k),
+                               .sqrt_weight = std::sqrt(n * r.weight / sum_w),
+                               .pka_scale = t_ref / r.temperature_k};
+  }
+  p.error = os.str();
+  return p;
+}
+
+// The controller's three readings: one temperature, the mean of influent and effluent, as
+// AdaptPar [PMBC.BAS AdaptPar]; dilution from the flows.
+Prepared Prepare(const EstimationData& d, const std::array<double, kNumPoints>& weights) {
   std::ostringstream os;
-  // One temperature, the mean of influent and effluent, as AdaptPar. [PMBC.BAS AdaptPar]
-  p.temperature_k = (d.influent_temperature_k + d.effluent_temperature_k) / 2.0;
-  if (!(p.temperature_k > 0.0) || !Finite(p.temperature_k)) {
-    os << "invalid data: mean temperature " << p.temperature_k << " K";
+  const double t = (d.influent_temperature_k + d.effluent_temperature_k) / 2.0;
+  if (!(t > 0.0) || !Finite(t)) {
+    os << "invalid data: mean temperature " << t << " K";
   } else if (!(d.wastewater_flow_lpm > 0.0) || !Finite(d.wastewater_flow_lpm)) {
     os << "invalid data: wastewater flow " << d.wastewater_flow_lpm << " L/min must be > 0";
   } else if (!(d.base_flow_lpm >= 0.0) || !Finite(d.base_flow_lpm)) {
@@ -49,29 +91,33 @@ Prepared Prepare(const EstimationData& d, const std::array<double, kNumPoints>& 
   } else if (!(d.split >= 0.0 && d.split <= 1.0)) {
     os << "invalid data: split " << d.split << " outside [0, 1]";
   }
-  double sum_w = 0.0;
-  for (double w : weights) sum_w += w;
-  const double kw = model::WaterIonProduct(p.temperature_k);
-  const std::array<double, kNumPoints> dil =
-      DilutedAf(1.0, d.wastewater_flow_lpm, d.base_flow_lpm, d.split);
-  for (int i = 0; i < kNumPoints; ++i) {
-    const auto k = static_cast<std::size_t>(i);
-    p.active[k] = weights[k] > 0.0;
-    if (!p.active[k]) continue;
-    ++p.m;
-    if (os.tellp() == 0 && (!Finite(d.ph[k]) || !Finite(d.base[k]) || d.base[k] < 0.0)) {
-      os << "invalid data: point " << i + 1 << " pH " << d.ph[k] << ", base " << d.base[k]
-         << " mol/L";
-    }
-    // w_i' = 3 w_i / sum_j w_j, applied as sqrt(w_i') r_i
-    p.points[k] = PointReading{.ph = d.ph[k],
-                               .base = d.base[k],
-                               .dilution = dil[k],
-                               .kw = kw,
-                               .sqrt_weight = std::sqrt(kNumPoints * weights[k] / sum_w)};
+  const std::array<Observation, kNumPoints> obs = Observations(d, weights);
+  return PrepareReadings(obs, t, os, "point");
+}
+
+// T_ref of a batch: the midrange of its temperatures (exactly T when they are all T).
+double ReferenceTemperature(std::span<const Observation> obs) {
+  double lo = std::numeric_limits<double>::infinity();
+  double hi = -lo;
+  for (const Observation& r : obs) {
+    if (!(r.weight > 0.0) || !(r.temperature_k > 0.0) || !Finite(r.temperature_k)) continue;
+    lo = std::min(lo, r.temperature_k);
+    hi = std::max(hi, r.temperature_k);
   }
-  p.error = os.str();
-  return p;
+  return lo <= hi ? lo + 0.5 * (hi - lo) : kNaN;
+}
+
+void CheckObservations(std::span<const Observation> obs) {
+  if (obs.empty()) throw std::invalid_argument("no readings to fit: give at least one");
+  double sum = 0.0;
+  for (const Observation& r : obs) {
+    if (!(r.weight >= 0.0) || !Finite(r.weight)) {
+      throw std::invalid_argument("reading weight " + std::to_string(r.weight) +
+                                  " must be finite and >= 0");
+    }
+    sum += r.weight;
+  }
+  if (!(sum > 0.0)) throw std::invalid_argument("at least one reading weight must be > 0");
 }
 
 // The parameter box in (log10 Af, pKa_f) at temperature T.
@@ -105,7 +151,9 @@ std::optional<LinearStart> SolveLinearStart(const Prepared& p) {
   Eigen::MatrixX2d a(p.m, 2);
   Eigen::VectorXd y(p.m);
   int row = 0;
-  for (std::size_t k = 0; k < kNumPoints; ++k) {
+  // With readings at other temperatures than T_ref, E_i = E^(T_ref/T_i) is taken as E:
+  // the start is then approximate, and Ceres iterates from it.
+  for (std::size_t k = 0; k < p.points.size(); ++k) {
     if (!p.active[k]) continue;
     const InvertedEquilibriumResidual r(p.points[k]);
     const double sw = p.points[k].sqrt_weight;
@@ -232,7 +280,7 @@ std::unique_ptr<ceres::LossFunction> MakeLoss(const EstimatorOptions& o) {
 }
 
 void Build(FitProblem& f, const Prepared& p, const EstimatorOptions& o, const Box& box) {
-  for (std::size_t k = 0; k < kNumPoints; ++k) {
+  for (std::size_t k = 0; k < p.points.size(); ++k) {
     if (!p.active[k]) continue;
     std::unique_ptr<ceres::CostFunction> cost;
     if (o.residual == ResidualKind::kInvertedEquilibrium) {
@@ -385,13 +433,13 @@ std::optional<LinearStart> ClosedFormStart(const EstimationData& data,
   return SolveLinearStart(Prepare(data, weights));
 }
 
-EstimationResult Estimate(const EstimationData& data,
-                          const EstimatorOptions& o,
-                          const FictitiousAcid& given_start) {
-  if (auto err = Validate(o)) throw std::invalid_argument(*err);
+namespace {
+
+EstimationResult EstimatePrepared(const Prepared& p,
+                                  const EstimatorOptions& o,
+                                  const FictitiousAcid& given_start) {
   EstimationResult r;
   r.termination = "not run";
-  const Prepared p = Prepare(data, o.weights);
   r.temperature_k = p.temperature_k;
   r.points = p.m;
   if (!p.error.empty()) {
@@ -500,6 +548,74 @@ EstimationResult Estimate(const EstimationData& data,
   }
   r.message = msg.str();
   return r;
+}
+
+}  // namespace
+
+std::array<Observation, kNumPoints> Observations(const EstimationData& d,
+                                                 const std::array<double, kNumPoints>& weights) {
+  const double t = (d.influent_temperature_k + d.effluent_temperature_k) / 2.0;
+  const std::array<double, kNumPoints> dil =
+      DilutedAf(1.0, d.wastewater_flow_lpm, d.base_flow_lpm, d.split);
+  std::array<Observation, kNumPoints> obs{};
+  for (std::size_t k = 0; k < kNumPoints; ++k) {
+    obs[k] = Observation{.ph = d.ph[k],
+                         .base = d.base[k],
+                         .dilution = dil[k],
+                         .temperature_k = t,
+                         .weight = weights[k]};
+  }
+  return obs;
+}
+
+EstimationResult Estimate(const EstimationData& data,
+                          const EstimatorOptions& o,
+                          const FictitiousAcid& given_start) {
+  if (auto err = Validate(o)) throw std::invalid_argument(*err);
+  return EstimatePrepared(Prepare(data, o.weights), o, given_start);
+}
+
+EstimationResult EstimateObservations(std::span<const Observation> observations,
+                                      const EstimatorOptions& o,
+                                      const FictitiousAcid& given_start) {
+  if (auto err = Validate(o)) throw std::invalid_argument(*err);
+  CheckObservations(observations);
+  std::ostringstream os;
+  return EstimatePrepared(
+      PrepareReadings(observations, ReferenceTemperature(observations), os, "reading"),
+      o,
+      given_start);
+}
+
+HeldFit FitWithHeldParameter(std::span<const Observation> observations,
+                             const EstimatorOptions& o,
+                             FitParameter held,
+                             const FictitiousAcid& start) {
+  if (auto err = Validate(o)) throw std::invalid_argument(*err);
+  CheckObservations(observations);
+  std::ostringstream os;
+  const Prepared p =
+      PrepareReadings(observations, ReferenceTemperature(observations), os, "reading");
+  HeldFit h;
+  h.acid = start;
+  if (!p.error.empty()) return h;
+  const Box box = ToInternal(o.bounds, p.temperature_k);
+  FitProblem f;
+  f.x = StartFrom(start, p.temperature_k, box);
+  Build(f, p, o, box);
+  double cost = 0.0;
+  if (!f.problem.Evaluate(ceres::Problem::EvaluateOptions(), &cost, nullptr, nullptr, nullptr) ||
+      !Finite(cost)) {
+    return h;
+  }
+  const int index = held == FitParameter::kAf ? 0 : 1;
+  f.hold = std::make_unique<ceres::SubsetManifold>(2, std::vector<int>{index});
+  f.problem.SetManifold(f.x.data(), f.hold.get());
+  const ceres::Solver::Summary summary = RunSolver(f, o, nullptr);
+  h.acid = ToNatural(f.x, p.temperature_k);
+  h.cost = summary.final_cost;
+  h.ok = Solved(summary) && Finite(f.x[0]) && Finite(f.x[1]) && Finite(h.cost);
+  return h;
 }
 
 CovarianceResult EstimateCovariance(const EstimationData& data,

@@ -7,6 +7,7 @@
 #include <array>
 #include <limits>
 #include <optional>
+#include <span>
 #include <string>
 
 #include <Eigen/Core>
@@ -168,6 +169,52 @@ std::optional<LinearStart> ClosedFormStart(const EstimationData& data,
 EstimationResult Estimate(const EstimationData& data,
                           const EstimatorOptions& options,
                           const FictitiousAcid& given_start = {});
+
+//! One reading of a batch fit (EstimateObservations): any number of them, each with its own
+//! dilution, temperature and weight. [W89 Eq. 3.4.11]
+struct Observation {
+  double ph = 7.0;             //!< the reading pH_i [-]
+  double base = 0.0;           //!< base concentration e_i at the reading [mol/L]
+  double dilution = 1.0;       //!< Af_i / Af, in (0, 1] [-]
+  double temperature_k = 298.0;  //!< T_i: Kw(T_i) and Ka_f = exp(-dGf / (R T_i)) [K]
+  double weight = 1.0;         //!< relative weight w_i >= 0 (normalised to mean 1) [-]
+};
+
+//! The controller's three readings as observations: dilution from the flows (DilutedAf),
+//! one temperature (T_in + T_out)/2 for all three, the given weights.
+std::array<Observation, kNumPoints> Observations(const EstimationData& data,
+                                                 const std::array<double, kNumPoints>& weights);
+
+//! Fits (Af, dGf) to any number of readings (batch regression). The parameter is pKa_f at
+//! the reference temperature T_ref = the midrange of the readings' temperatures (reported
+//! as `temperature_k`); each reading has Ka_f = exp(-dGf / (R T_i)). Weights are those of
+//! the observations (options.weights is not used), normalised as w_i' = n w_i / sum w. With
+//! the three observations of Observations(data, options.weights) this is Estimate(data),
+//! bit for bit. With readings at several temperatures the closed-form start is approximate
+//! (E^(T_ref/T_i) taken as E) and the inverted residual needs iterations. Throws
+//! std::invalid_argument on invalid options, no readings, or invalid weights.
+EstimationResult EstimateObservations(std::span<const Observation> observations,
+                                      const EstimatorOptions& options,
+                                      const FictitiousAcid& given_start = {});
+
+//! Which parameter FitWithHeldParameter holds.
+enum class FitParameter { kAf, kDgf };
+
+//! A fit with one parameter held (a point of a profile likelihood).
+struct HeldFit {
+  bool ok = false;  //!< Ceres converged (the other parameter may sit on its bound)
+  FictitiousAcid acid;
+  double cost = std::numeric_limits<double>::quiet_NaN();  //!< 0.5 sum rho(r_i^2) [-]
+};
+
+//! Minimises the cost over the other parameter with `held` fixed at its value in `start`
+//! (which must lie inside the bounds); the other starts from `start`. For profile
+//! likelihoods: with the whitened pH residual, 2 (cost - cost at the full fit) is the
+//! profile deviance. Throws std::invalid_argument as EstimateObservations.
+HeldFit FitWithHeldParameter(std::span<const Observation> observations,
+                             const EstimatorOptions& options,
+                             FitParameter held,
+                             const FictitiousAcid& start);
 
 //! The covariance of (Af, dGf) at `acid` for `data` (the part of Estimate after the solve,
 //! for benchmarks and diagnostics). Throws std::invalid_argument on invalid options.

@@ -3,8 +3,9 @@
 //
 // Parameters, one block of two, well scaled (both O(1)):
 //   x[0] = log10 Af            (Af in mol/L, undiluted)
-//   x[1] = pKa_f = dGf / (R T ln 10)   at the fit's one temperature T
-// so that Af = 10^x[0], exp(dGf/RT) = 10^x[1], Ka_f = 10^-x[1].
+//   x[1] = pKa_f = dGf / (R T ln 10)   at the fit's one (reference) temperature T
+// so that Af = 10^x[0], exp(dGf/RT) = 10^x[1], Ka_f = 10^-x[1]. A reading at another
+// temperature T_i scales x[1] by T / T_i (PointReading::pka_scale; batch fits only).
 //
 // Each functor is one point i (influent, midpoint, effluent), so that a robust loss acts on
 // each reading separately. The weight enters as sqrt(w_i) * r_i (STYLE 8). A functor returns
@@ -54,6 +55,10 @@ struct PointReading {
   double dilution = 1.0;     //!< Af_i / Af: 1, AF/(AF + split BF), AF/(AF + BF) [-]
   double kw = 1e-14;         //!< Kw at the fit's temperature [(mol/L)^2]
   double sqrt_weight = 1.0;  //!< sqrt(w_i) [-]
+  //! T_ref / T_i: the fit's parameter is pKa_f at the reference temperature T_ref, and this
+  //! reading's pKa_f = dGf / (R T_i ln 10) = x[1] T_ref / T_i [-]. 1 (exactly) when the
+  //! reading is at T_ref, as all three are in the controller's fit.
+  double pka_scale = 1.0;
 };
 
 //! The thesis's inverted equilibrium, point i: [W89 App. F, Eq. (i); SPEC 2.3]
@@ -63,7 +68,8 @@ struct PointReading {
 //! linear in (Af, exp(dGf/RT)) [L/mol]. S = sum_i r_i^2 is the thesis's objective.
 class InvertedEquilibriumResidual {
  public:
-  explicit InvertedEquilibriumResidual(const PointReading& p) : sqrt_w_(p.sqrt_weight) {
+  explicit InvertedEquilibriumResidual(const PointReading& p)
+      : sqrt_w_(p.sqrt_weight), pka_scale_(p.pka_scale) {
     const double h = std::pow(10.0, -p.ph);
     const double c = h - p.kw / h;
     slope_ = p.dilution / (h * (c + p.base));
@@ -78,13 +84,14 @@ class InvertedEquilibriumResidual {
   template <typename T>
   bool operator()(const T* const x, T* residual) const {
     const T af = detail::Pow10(x[0]);
-    const T exgrt = detail::Pow10(x[1]);  // exp(dGf/RT) = 1/Ka_f
+    const T exgrt = detail::Pow10(x[1] * pka_scale_);  // exp(dGf/RT_i) = 1/Ka_f
     residual[0] = sqrt_w_ * (exgrt - slope_ * af + offset_);
     return detail::AllFinite(residual[0]);
   }
 
  private:
   double sqrt_w_ = 1.0;
+  double pka_scale_ = 1.0;
   double slope_ = 0.0;
   double offset_ = 0.0;
 };
@@ -106,7 +113,7 @@ class PhResidual {
   template <typename T>
   bool operator()(const T* const x, T* residual) const {
     const T af = p_.dilution * detail::Pow10(x[0]);
-    const T ka = detail::Pow10(-x[1]);
+    const T ka = detail::Pow10(-x[1] * p_.pka_scale);
     if (!detail::AllFinite(af) || !detail::AllFinite(ka)) return false;
     const double af0 = detail::ScalarPart(af);
     const double ka0 = detail::ScalarPart(ka);
