@@ -7,6 +7,9 @@ add_library(pmbc_app
   cmd_run.cpp
   cmd_scenario_keys.cpp
   cmd_replay.cpp
+  cmd_estimate.cpp
+  cmd_estimator_study.cpp
+  estimation_io.cpp
   inputs_csv.cpp
   run_config.cpp
   scenario.cpp

@@ -17,5 +17,7 @@ void AddRunCommand(CLI::App& app, CommandAction& action);
 void AddScenarioKeysCommand(CLI::App& app, CommandAction& action);
 void AddPlotCommand(CLI::App& app, CommandAction& action);
 void AddReplayCommand(CLI::App& app, CommandAction& action);
+void AddEstimateCommand(CLI::App& app, CommandAction& action);
+void AddEstimatorStudyCommand(CLI::App& app, CommandAction& action);
 
 }  // namespace pmbc::app

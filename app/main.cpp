@@ -22,6 +22,8 @@ int main(int argc, char** argv) {
   AddScenarioKeysCommand(app, action);
   AddPlotCommand(app, action);
   AddReplayCommand(app, action);
+  AddEstimateCommand(app, action);
+  AddEstimatorStudyCommand(app, action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
