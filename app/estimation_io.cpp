@@ -142,7 +142,13 @@ std::optional<std::string> ReadRunRow(const CsvTable& t, const CsvRow& in, RunCs
 
 std::vector<RunCsvRow> ReadRunCsv(const CsvTable& table) {
   if (!IsRunCsv(table)) {
-    for (const char* c : kRunColumns) (void)table.ColumnIndex(c);  // throws naming the column
+    for (const char* c : kRunColumns) {
+      try {
+        (void)table.ColumnIndex(c);
+      } catch (const InputError& e) {
+        throw InputError(std::string(e.what()) + " (expected a pmbc run --out CSV)");
+      }
+    }
   }
   std::vector<RunCsvRow> rows;
   rows.reserve(table.rows.size());
