@@ -54,6 +54,7 @@ struct EstimateArgs {
   std::string base_concentration = "0.1";
   std::string dilution = "from-base";
   std::string curve_points = "201";
+  bool ceres_only_given = false;  // --residual, --covariance or --start given
 };
 
 // The settings, checked.
@@ -108,6 +109,11 @@ Settings CheckSettings(const EstimateArgs& a) {
     throw InputError("--to: " + a.to + " s is before --from (" + a.from + " s)");
   }
   s.thesis = a.estimator == "thesis";
+  if (s.thesis && a.ceres_only_given) {
+    throw InputError(
+        "--residual, --covariance and --start apply to --estimator ceres; AdaptPar minimises "
+        "the inverted residual from the controller's previous model");
+  }
   s.ceres.residual = estimation::ParseResidualKind(a.residual);
   s.weights = ParseWeightSet("--weights", a.weights, ',');
   s.ceres.weights = s.weights;
@@ -547,18 +553,19 @@ void AddEstimateCommand(CLI::App& app, CommandAction& action) {
   sub->add_option("--estimator", args->estimator, "ceres (default) or thesis (AdaptPar; run CSV)")
       ->check(CLI::IsMember({"ceres", "thesis"}))
       ->capture_default_str();
-  sub->add_option("--residual", args->residual, "ceres: ph (default) or inverted")
-      ->check(CLI::IsMember({"ph", "inverted"}))
-      ->capture_default_str();
+  CLI::Option* residual =
+      sub->add_option("--residual", args->residual, "ceres: ph (default) or inverted")
+          ->check(CLI::IsMember({"ph", "inverted"}))
+          ->capture_default_str();
   sub->add_option("--weights", args->weights, "weights of in,mid,out (a,b,c)")
       ->capture_default_str()
       ->type_name("A,B,C");
   sub->add_option("--ph-sd", args->ph_sd, "sd of the readings [pH] (filtered: 0.0785584)")
       ->capture_default_str();
-  sub->add_option("--covariance", args->covariance,
+  CLI::Option* covariance = sub->add_option("--covariance", args->covariance,
                   "raw or residual-variance (default: raw for ph, residual-variance for inverted)")
       ->check(CLI::IsMember({"raw", "residual-variance"}));
-  sub->add_option("--start", args->start,
+  CLI::Option* start = sub->add_option("--start", args->start,
                   "closed-form (default) or previous (run CSV: the controller's model before)")
       ->check(CLI::IsMember({"closed-form", "previous"}))
       ->capture_default_str();
@@ -571,7 +578,11 @@ void AddEstimateCommand(CLI::App& app, CommandAction& action) {
       ->capture_default_str();
   sub->add_option("--curve-points", args->curve_points, "points of the curve, 2-100000")
       ->capture_default_str();
-  sub->callback([&action, args] { action = [args] { return RunEstimate(*args); }; });
+  sub->callback([&action, args, residual, covariance, start] {
+    args->ceres_only_given =
+        residual->count() > 0 || covariance->count() > 0 || start->count() > 0;
+    action = [args] { return RunEstimate(*args); };
+  });
 }
 
 }  // namespace pmbc::app

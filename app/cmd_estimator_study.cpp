@@ -259,7 +259,8 @@ int RunMonteCarloMode(const StudyArgs& a) {
 
   // The statistics CSV: one row per config and quantity, and the joint coverage.
   const auto write = [&](std::ostream& os) {
-    WriteCsvRow(os, {"form", "weights", "quantity", "reference", "n", "fits", "converged",
+    WriteCsvRow(os, {"form", "weights", "quantity", "reference", "reference_status", "n",
+                     "fits", "converged",
                      "on_bound", "rank_deficient", "failed", "mean", "bias", "bias_mcse", "sd",
                      "sd_mcse", "rmse", "rmse_mcse", "coverage_reported",
                      "coverage_reported_mcse", "n_reported", "coverage_delta",
@@ -277,6 +278,7 @@ int RunMonteCarloMode(const StudyArgs& a) {
         std::vector<std::string> row = head;
         row.push_back(name);
         row.push_back(NumberCell(s.reference));
+        row.push_back(estimation::ToString(c.reference.status));
         row.push_back(std::to_string(s.n));
         row.insert(row.end(), counts.begin(), counts.end());
         for (double x : {s.mean, s.bias, s.bias_mcse, s.sd, s.sd_mcse, s.rmse, s.rmse_mcse,
@@ -294,6 +296,7 @@ int RunMonteCarloMode(const StudyArgs& a) {
       std::vector<std::string> row = head;
       row.push_back("af_dgf_joint");
       row.push_back("");
+      row.push_back(estimation::ToString(c.reference.status));
       row.push_back(std::to_string(c.used));
       row.insert(row.end(), counts.begin(), counts.end());
       for (int i = 0; i < 7; ++i) row.push_back("");
@@ -352,11 +355,12 @@ int RunMonteCarloMode(const StudyArgs& a) {
     }
   }
   md << "\n### Outcomes and joint coverage of (Af, dGf)\n\n"
-     << "| form | weights | converged | on bound | rank-deficient | failed | joint reported | "
-        "joint delta |\n|---|---|---|---|---|---|---|---|\n";
+     << "| form | weights | noise-free fit | converged | on bound | rank-deficient | failed | "
+        "joint reported | joint delta |\n|---|---|---|---|---|---|---|---|---|\n";
   for (const ConfigStudy& c : r.configs) {
     md << "| " << estimation::ToString(c.config.form) << " | "
-       << estimation::WeightsLabel(c.config.weights) << " | " << c.converged << " | "
+       << estimation::WeightsLabel(c.config.weights) << " | "
+       << estimation::ToString(c.reference.status) << " | " << c.converged << " | "
        << c.on_bound << " | " << c.rank_deficient << " | " << c.failed << " | "
        << Percent(c.joint_reported) << " | " << Percent(c.joint_delta) << " |\n";
   }

@@ -45,7 +45,10 @@ StudyFit FitOnce(const EstimationData& data,
     f.status = !r.converged      ? EstimationStatus::kFailed
                : r.exgrt_clamped ? EstimationStatus::kOnBound
                                  : EstimationStatus::kConverged;
-    f.usable = r.converged && Finite(r.acid.af) && Finite(r.acid.dgf);
+    // The listing uses AdaptPar's result whatever happened; so does the study. With unequal
+    // weights its iteration (the printed sign: not Newton's) converges linearly and can need
+    // more than its 75 iterations (about 120-280 at the 1200 s upset readings).
+    f.usable = Finite(r.acid.af) && Finite(r.acid.dgf) && r.acid.af > 0.0;
   } else {
     EstimatorOptions eo;
     eo.residual = config.form == StudyForm::kPh ? ResidualKind::kPh

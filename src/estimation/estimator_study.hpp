@@ -121,8 +121,9 @@ inline constexpr double kJoint95OneDof = 399.0;
 //! One fit of a study, with the base set point SSINV derives from it.
 struct StudyFit {
   EstimationStatus status = EstimationStatus::kFailed;
-  //! The controller would use it: Ceres kConverged; AdaptPar converged (clamped or not,
-  //! as the listing uses it).
+  //! The controller would use it: Ceres kConverged; AdaptPar any finite result with Af > 0,
+  //! as the listing uses it whatever happened (status kFailed when it did not converge in
+  //! its 75 iterations, kOnBound when exp(dGf/RT) was clamped to 1).
   bool usable = false;
   FictitiousAcid acid;
   double bf_sp_lpm = kStudyNaN;  //!< SSINV(setpoint) at the fit, unclipped [L/min]

@@ -238,6 +238,8 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{"ToBeforeFrom", kHeader + kGood, "--from 5 --to 1", "--to: 1 s is before --from"},
         BadInput{"ThesisOnAPointLog", kHeader + kGood, "--estimator thesis",
                  "AdaptPar needs the controller's flows and split"},
+        BadInput{"ResidualWithThesis", kHeader + kGood, "--estimator thesis --residual ph",
+                 "--residual, --covariance and --start apply to --estimator ceres"},
         BadInput{"AdaptedOnlyOnAPointLog", kHeader + kGood, "--adapted-only",
                  "is not a pmbc run CSV"},
         BadInput{"BadWeights", kHeader + kGood, "--weights 1,2", "--weights: \"1,2\" is not three weights"},
