@@ -12,6 +12,9 @@ namespace {
 
 bool Finite(double x) { return std::isfinite(x); }
 
+//! Iteration cap of the profile's held fits [-].
+constexpr int kHeldFitIterations = 200;
+
 // A parameter in the coordinate the profile steps in: pKa_f at T_ref for dGf, log10 Af.
 struct Coordinate {
   FitParameter parameter;
@@ -128,13 +131,25 @@ ProfileInterval ProfileLikelihoodInterval(std::span<const Observation> obs,
   }
   const Coordinate c{.parameter = parameter,
                      .pka_per_dgf = 1.0 / (model::kGasConstant * mle.temperature_k * model::kLn10)};
+  // Start at half the Wald SE when the fit has one (never above the given step): the crossing
+  // is then a few doublings away, and the held fits start near their optimum.
+  ProfileOptions pw = po;
+  if (mle.covariance.computed) {
+    const double se = parameter == FitParameter::kAf
+                          ? mle.covariance.af_standard_error / (mle.acid.af * model::kLn10)
+                          : mle.covariance.dgf_standard_error * c.pka_per_dgf;
+    if (se > 0.0 && Finite(se)) pw.initial_step = std::min(po.initial_step, 0.5 * se);
+  }
+  // Held fits far from the optimum can need more iterations than a full fit.
+  EstimatorOptions oh = o;
+  oh.max_iterations = std::max(o.max_iterations, kHeldFitIterations);
   const ParameterBounds& b = o.bounds;
   FictitiousAcid lo_acid{.af = b.af_min, .dgf = b.dgf_min};
   FictitiousAcid hi_acid{.af = b.af_max, .dgf = b.dgf_max};
   const double lo = c.ToInternal(lo_acid);
   const double hi = c.ToInternal(hi_acid);
-  const Side down = SearchSide(obs, o, mle, c, -1.0, lo, po, p.fits);
-  const Side up = SearchSide(obs, o, mle, c, 1.0, hi, po, p.fits);
+  const Side down = SearchSide(obs, oh, mle, c, -1.0, lo, pw, p.fits);
+  const Side up = SearchSide(obs, oh, mle, c, 1.0, hi, pw, p.fits);
   p.ok = down.ok && up.ok;
   if (down.ok) {
     p.lower = c.Natural(down.u);

@@ -23,7 +23,7 @@ struct ProfileOptions {
   //! the whitened pH residual: chi^2(0.95, 1 dof) = 3.84 for a 95 % interval.
   double deviance_level = kChiSquare95OneDof;
   //! First step away from the fit, doubled until the deviance passes the level: in pKa
-  //! units for dGf, in log10 units for Af.
+  //! units for dGf, in log10 units for Af; half the Wald SE instead when that is smaller.
   double initial_step = 0.01;
   int max_steps = 64;
   //! Bisection of the crossing stops when the bracket is below this fraction of its

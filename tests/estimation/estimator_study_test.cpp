@@ -191,11 +191,11 @@ TEST(MonteCarlo, KnownAnswerWhenTheModelIsRightAndTheNoiseSmall) {
 }
 
 // The thesis's meter noise (0.12 pH, filtered), exactly Gaussian, a single weak acid: the pH
-// residual's intervals cover near 95 %. (Measured: Af 96.7, dGf 95.3, BF_sp 94.2, joint
-// 95.7 % over 2000 replicates, docs/estimation.md section 10.)
+// residual's intervals cover near 95 %. (Measured over 4000 replicates, seed 1: Af 96.8, dGf
+// 95.3, BF_sp 94.5, joint 95.8 %, MCSE 0.3-0.4 %; docs/estimation.md section 11.2.)
 TEST(MonteCarlo, CoverageNear95PercentWhereTheModelIsRight) {
   // 1000 replicates: MCSE 0.7 %; the tolerance allows 3.5 MCSE plus 1 % for the curvature of
-  // the titration curve over +-2 sd (Af's coverage runs 1.7 % high with 2000 replicates).
+  // the titration curve over +-2 sd (Af's coverage runs 1.8 % high with 4000 replicates).
   constexpr double kCoverageTol = 0.035;
   MonteCarloOptions o;
   o.wastewater = SingleWeakAcid();
