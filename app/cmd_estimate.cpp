@@ -120,14 +120,13 @@ Settings CheckSettings(const EstimateArgs& a) {
   s.ph_sd = FlagNumber("--ph-sd", a.ph_sd);
   if (!(s.ph_sd > 0.0)) throw InputError("--ph-sd: " + a.ph_sd + " must be > 0 pH");
   s.ceres.ph_sd = s.ph_sd;
-  s.ceres.covariance_scaling =
-      a.covariance.empty()
-          ? (s.ceres.residual == estimation::ResidualKind::kPh
-                 ? estimation::CovarianceScaling::kRaw
-                 : estimation::CovarianceScaling::kResidualVariance)
-          : estimation::ParseCovarianceScaling(a.covariance);
-  s.ceres.start = a.start == "previous" ? estimation::StartKind::kGiven
-                                        : estimation::StartKind::kClosedForm;
+  s.ceres.covariance_scaling = a.covariance.empty()
+                                   ? (s.ceres.residual == estimation::ResidualKind::kPh
+                                          ? estimation::CovarianceScaling::kRaw
+                                          : estimation::CovarianceScaling::kResidualVariance)
+                                   : estimation::ParseCovarianceScaling(a.covariance);
+  s.ceres.start =
+      a.start == "previous" ? estimation::StartKind::kGiven : estimation::StartKind::kClosedForm;
   s.base_concentration = FlagNumber("--base-concentration", a.base_concentration);
   if (!(s.base_concentration > 0.0)) {
     throw InputError("--base-concentration: " + a.base_concentration + " must be > 0 mol/L");
@@ -150,7 +149,9 @@ void Reject(const Settings&, const EstimateArgs& a, const std::string& problem, 
 }
 
 // The run CSV: each row in the window is three readings, as the controller fitted them.
-std::vector<Group> RunGroups(const CsvTable& t, const Settings& s, const EstimateArgs& a,
+std::vector<Group> RunGroups(const CsvTable& t,
+                             const Settings& s,
+                             const EstimateArgs& a,
                              int& skipped) {
   std::vector<Group> groups;
   std::optional<RunCsvRow> previous;
@@ -193,7 +194,9 @@ std::vector<Group> RunGroups(const CsvTable& t, const Settings& s, const Estimat
 }
 
 // The point log: one reading per row.
-std::vector<Group> LogGroups(const CsvTable& t, const Settings& s, const EstimateArgs& a,
+std::vector<Group> LogGroups(const CsvTable& t,
+                             const Settings& s,
+                             const EstimateArgs& a,
                              int& skipped) {
   const std::size_t c_point = t.ColumnIndex("point");
   const std::size_t c_ph = t.ColumnIndex("ph");
@@ -229,7 +232,8 @@ std::vector<Group> LogGroups(const CsvTable& t, const Settings& s, const Estimat
     double ph = 0.0, base = 0.0, temp = 0.0, time = kNaN, dil = 1.0;
     if (problem.empty()) ph = number(c_ph, &problem);
     if (problem.empty() && !(ph >= 0.0 && ph <= 14.0)) {
-      problem = CellLocation(t.file, r.line, "ph") + ": pH " + FormatDouble(ph) + " is outside 0-14";
+      problem =
+          CellLocation(t.file, r.line, "ph") + ": pH " + FormatDouble(ph) + " is outside 0-14";
     }
     if (problem.empty()) base = number(c_base, &problem);
     if (problem.empty() && base < 0.0) {
@@ -388,12 +392,13 @@ std::vector<std::string> OutcomeCells(const Outcome& o, const EstimateArgs& a, c
 }
 
 constexpr const char* kEstimateColumns[] = {
-    "from_s",         "to_s",           "readings",       "estimator",      "residual",
-    "weights",        "result",         "fit_status",     "af_mol_per_l",   "af_se",
-    "dgf_cal_per_mol", "dgf_se",        "corr_af_dgf",    "af_profile_lo",  "af_profile_hi",
-    "af_profile_open", "dgf_profile_lo", "dgf_profile_hi", "dgf_profile_open", "cond_jtj",
-    "cost",           "temperature_k",  "iterations",     "af_controller",  "dgf_controller",
-    "reason"};
+    "from_s",         "to_s",           "readings",         "estimator",
+    "residual",       "weights",        "result",           "fit_status",
+    "af_mol_per_l",   "af_se",          "dgf_cal_per_mol",  "dgf_se",
+    "corr_af_dgf",    "af_profile_lo",  "af_profile_hi",    "af_profile_open",
+    "dgf_profile_lo", "dgf_profile_hi", "dgf_profile_open", "cond_jtj",
+    "cost",           "temperature_k",  "iterations",       "af_controller",
+    "dgf_controller", "reason"};
 
 // The fitted titration curve of one estimate: pH against base e, the acid diluted by
 // 1 - e/bc (the mixers' steady state) or not at all, at the fit's temperature; the pH's SE
@@ -422,9 +427,13 @@ void AppendCurve(std::ostream& os, const Outcome& o, const Settings& s) {
                               (ph_at(dp, e) - ph_at(dm, e)) / (2.0 * kCurveDgfStep));
       se = std::sqrt(g.dot(o.cov * g));
     }
-    WriteCsvRow(os, {NumberCell(o.from_s), NumberCell(o.to_s), FormatDouble(e),
-                     FormatDouble(s.dilution_from_base ? 1.0 - e / bc : 1.0), NumberCell(ph),
-                     NumberCell(se)});
+    WriteCsvRow(os,
+                {NumberCell(o.from_s),
+                 NumberCell(o.to_s),
+                 FormatDouble(e),
+                 FormatDouble(s.dilution_from_base ? 1.0 - e / bc : 1.0),
+                 NumberCell(ph),
+                 NumberCell(se)});
   }
 }
 
@@ -514,8 +523,8 @@ int RunEstimate(const EstimateArgs& a) {
     std::cout << "  " << n_est << " estimates, " << n_not << " not identifiable, " << n_no
               << " without an estimate\n";
   }
-  std::cout << "  written to " << a.out_path
-            << (a.curve_path.empty() ? "" : " and " + a.curve_path) << "\n";
+  std::cout << "  written to " << a.out_path << (a.curve_path.empty() ? "" : " and " + a.curve_path)
+            << "\n";
   return kExitOk;
 }
 
@@ -542,13 +551,17 @@ void AddEstimateCommand(CLI::App& app, CommandAction& action) {
   sub->add_option("--curve", args->curve_path, "fitted titration curve CSV")->type_name("FILE");
   sub->add_option("--from", args->from, "window start, time_s >= FROM [s]")->type_name("S");
   sub->add_option("--to", args->to, "window end, time_s <= TO [s]")->type_name("S");
-  sub->add_flag("--by-time", args->by_time,
+  sub->add_flag("--by-time",
+                args->by_time,
                 "one fit per instant (rows with the same time_s; each row of a run CSV)");
-  sub->add_flag("--adapted-only", args->adapted_only,
+  sub->add_flag("--adapted-only",
+                args->adapted_only,
                 "run CSV: only the passes where the controller's estimator ran (adapted = 1)");
-  sub->add_flag("--skip-bad-rows", args->skip_bad_rows,
+  sub->add_flag("--skip-bad-rows",
+                args->skip_bad_rows,
                 "skip bad rows (each reported on stderr) instead of stopping at the first");
-  sub->add_flag("--allow-extrapolation", args->allow_extrapolation,
+  sub->add_flag("--allow-extrapolation",
+                args->allow_extrapolation,
                 "point log: accept temperatures outside 273-333 K [W89 App. A]");
   sub->add_option("--estimator", args->estimator, "ceres (default) or thesis (AdaptPar; run CSV)")
       ->check(CLI::IsMember({"ceres", "thesis"}))
@@ -562,25 +575,31 @@ void AddEstimateCommand(CLI::App& app, CommandAction& action) {
       ->type_name("A,B,C");
   sub->add_option("--ph-sd", args->ph_sd, "sd of the readings [pH] (filtered: 0.0785584)")
       ->capture_default_str();
-  CLI::Option* covariance = sub->add_option("--covariance", args->covariance,
-                  "raw or residual-variance (default: raw for ph, residual-variance for inverted)")
-      ->check(CLI::IsMember({"raw", "residual-variance"}));
-  CLI::Option* start = sub->add_option("--start", args->start,
-                  "closed-form (default) or previous (run CSV: the controller's model before)")
-      ->check(CLI::IsMember({"closed-form", "previous"}))
-      ->capture_default_str();
-  sub->add_option("--base-concentration", args->base_concentration,
+  CLI::Option* covariance =
+      sub->add_option(
+             "--covariance",
+             args->covariance,
+             "raw or residual-variance (default: raw for ph, residual-variance for inverted)")
+          ->check(CLI::IsMember({"raw", "residual-variance"}));
+  CLI::Option* start =
+      sub->add_option("--start",
+                      args->start,
+                      "closed-form (default) or previous (run CSV: the controller's model before)")
+          ->check(CLI::IsMember({"closed-form", "previous"}))
+          ->capture_default_str();
+  sub->add_option("--base-concentration",
+                  args->base_concentration,
                   "titrant bc [mol/L]: dilution 1 - e/bc and the curve")
       ->capture_default_str();
-  sub->add_option("--dilution", args->dilution,
+  sub->add_option("--dilution",
+                  args->dilution,
                   "point log without a dilution column: from-base (1 - e/bc) or none (1)")
       ->check(CLI::IsMember({"from-base", "none"}))
       ->capture_default_str();
   sub->add_option("--curve-points", args->curve_points, "points of the curve, 2-100000")
       ->capture_default_str();
   sub->callback([&action, args, residual, covariance, start] {
-    args->ceres_only_given =
-        residual->count() > 0 || covariance->count() > 0 || start->count() > 0;
+    args->ceres_only_given = residual->count() > 0 || covariance->count() > 0 || start->count() > 0;
     action = [args] { return RunEstimate(*args); };
   });
 }

@@ -85,7 +85,8 @@ std::vector<double> ParsePhList(std::string_view flag, const std::string& text) 
   if (c1 != std::string::npos) {
     const std::size_t c2 = text.find(':', c1 + 1);
     if (c2 == std::string::npos) {
-      throw InputError(std::string(flag) + ": \"" + text + "\" is not FIRST:LAST:STEP or a list a,b,c");
+      throw InputError(std::string(flag) + ": \"" + text +
+                       "\" is not FIRST:LAST:STEP or a list a,b,c");
     }
     const double first = FlagNumber(flag, text.substr(0, c1));
     const double last = FlagNumber(flag, text.substr(c1 + 1, c2 - c1 - 1));
@@ -94,14 +95,16 @@ std::vector<double> ParsePhList(std::string_view flag, const std::string& text) 
       throw InputError(std::string(flag) + ": \"" + text + "\" needs STEP > 0 and LAST >= FIRST");
     }
     const auto n = static_cast<long long>(std::floor((last - first) / step + 1e-9)) + 1;
-    if (n > 1000) throw InputError(std::string(flag) + ": \"" + text + "\" has more than 1000 positions");
+    if (n > 1000)
+      throw InputError(std::string(flag) + ": \"" + text + "\" has more than 1000 positions");
     for (long long i = 0; i < n; ++i) v.push_back(first + static_cast<double>(i) * step);
   } else {
     std::size_t start = 0;
     for (;;) {
       const std::size_t comma = text.find(',', start);
-      v.push_back(FlagNumber(flag, text.substr(start, comma == std::string::npos ? std::string::npos
-                                                                                  : comma - start)));
+      v.push_back(FlagNumber(
+          flag,
+          text.substr(start, comma == std::string::npos ? std::string::npos : comma - start)));
       if (comma == std::string::npos) break;
       start = comma + 1;
     }
@@ -158,8 +161,9 @@ estimation::TrueWastewater Wastewater(const StudyArgs& a) {
   for (auto [flag, x] : {std::pair{"--weak-acid", w.composition.weak_acid},
                          std::pair{"--strong-acid", w.composition.strong_acid},
                          std::pair{"--salt", w.composition.salt}}) {
-    if (x < 0.0) throw InputError(std::string(flag) + ": " + FormatDouble(x) +
-                                  " is negative; concentrations must be >= 0 mol/L");
+    if (x < 0.0)
+      throw InputError(std::string(flag) + ": " + FormatDouble(x) +
+                       " is negative; concentrations must be >= 0 mol/L");
   }
   if (!(w.temperature_k > 0.0)) {
     throw InputError("--temperature: " + a.temperature + " must be > 0 K (absolute)");
@@ -179,7 +183,8 @@ estimation::OperatingPoint Operating(const StudyArgs& a) {
 
 double Setpoint(const StudyArgs& a) {
   const double sp = FlagNumber("--setpoint", a.setpoint);
-  if (!(sp >= 0.0 && sp <= 14.0)) throw InputError("--setpoint: " + a.setpoint + " is outside 0-14");
+  if (!(sp >= 0.0 && sp <= 14.0))
+    throw InputError("--setpoint: " + a.setpoint + " is outside 0-14");
   return sp;
 }
 
@@ -190,7 +195,8 @@ void WriteSummary(const StudyArgs& a, const std::string& text) {
   }
 }
 
-std::string WastewaterLine(const estimation::TrueWastewater& w, const estimation::OperatingPoint& op) {
+std::string WastewaterLine(const estimation::TrueWastewater& w,
+                           const estimation::OperatingPoint& op) {
   std::ostringstream os;
   os << "wastewater: weak acid " << Sig(w.composition.weak_acid, 6) << ", strong acid "
      << Sig(w.composition.strong_acid, 6) << ", salt " << Sig(w.composition.salt, 6)
@@ -232,25 +238,46 @@ int RunMonteCarloMode(const StudyArgs& a) {
   std::string fits_csv;
   std::function<void(const estimation::ReplicateFit&)> observer;
   if (!a.fits_out.empty()) {
-    fits_csv = JoinCsvCells({"replicate", "form", "weights", "ph_in", "ph_mid", "ph_out",
-                             "status", "usable", "af_mol_per_l", "dgf_cal_per_mol", "bf_sp_lpm",
-                             "af_se_reported", "dgf_se_reported", "bf_sp_se_reported",
-                             "af_se_delta", "dgf_se_delta", "bf_sp_se_delta"}) +
-                "\n";
+    fits_csv = JoinCsvCells({"replicate",
+                             "form",
+                             "weights",
+                             "ph_in",
+                             "ph_mid",
+                             "ph_out",
+                             "status",
+                             "usable",
+                             "af_mol_per_l",
+                             "dgf_cal_per_mol",
+                             "bf_sp_lpm",
+                             "af_se_reported",
+                             "dgf_se_reported",
+                             "bf_sp_se_reported",
+                             "af_se_delta",
+                             "dgf_se_delta",
+                             "bf_sp_se_delta"}) +
+               "\n";
     observer = [&](const estimation::ReplicateFit& r) {
       const StudyFit& f = r.fit;
       const StudyConfig& c = o.configs[r.config];
       const auto se = [](bool has, const Eigen::Matrix3d& m, int i) {
         return has ? NumberCell(std::sqrt(m(i, i))) : std::string();
       };
-      fits_csv += JoinCsvCells({std::to_string(r.replicate), estimation::ToString(c.form),
-                                estimation::WeightsLabel(c.weights), FormatDouble(r.ph[0]),
-                                FormatDouble(r.ph[1]), FormatDouble(r.ph[2]),
-                                estimation::ToString(f.status), f.usable ? "1" : "0",
-                                NumberCell(f.acid.af), NumberCell(f.acid.dgf),
-                                NumberCell(f.bf_sp_lpm), se(f.has_reported, f.reported, 0),
-                                se(f.has_reported, f.reported, 1), se(f.has_reported, f.reported, 2),
-                                se(f.has_delta, f.delta, 0), se(f.has_delta, f.delta, 1),
+      fits_csv += JoinCsvCells({std::to_string(r.replicate),
+                                estimation::ToString(c.form),
+                                estimation::WeightsLabel(c.weights),
+                                FormatDouble(r.ph[0]),
+                                FormatDouble(r.ph[1]),
+                                FormatDouble(r.ph[2]),
+                                estimation::ToString(f.status),
+                                f.usable ? "1" : "0",
+                                NumberCell(f.acid.af),
+                                NumberCell(f.acid.dgf),
+                                NumberCell(f.bf_sp_lpm),
+                                se(f.has_reported, f.reported, 0),
+                                se(f.has_reported, f.reported, 1),
+                                se(f.has_reported, f.reported, 2),
+                                se(f.has_delta, f.delta, 0),
+                                se(f.has_delta, f.delta, 1),
                                 se(f.has_delta, f.delta, 2)}) +
                   "\n";
     };
@@ -259,18 +286,41 @@ int RunMonteCarloMode(const StudyArgs& a) {
 
   // The statistics CSV: one row per config and quantity, and the joint coverage.
   const auto write = [&](std::ostream& os) {
-    WriteCsvRow(os, {"form", "weights", "quantity", "reference", "reference_status", "n",
-                     "fits", "converged",
-                     "on_bound", "rank_deficient", "failed", "mean", "bias", "bias_mcse", "sd",
-                     "sd_mcse", "rmse", "rmse_mcse", "coverage_reported",
-                     "coverage_reported_mcse", "n_reported", "coverage_delta",
-                     "coverage_delta_mcse", "n_delta", "rms_se_reported", "rms_se_delta"});
+    WriteCsvRow(os,
+                {"form",
+                 "weights",
+                 "quantity",
+                 "reference",
+                 "reference_status",
+                 "n",
+                 "fits",
+                 "converged",
+                 "on_bound",
+                 "rank_deficient",
+                 "failed",
+                 "mean",
+                 "bias",
+                 "bias_mcse",
+                 "sd",
+                 "sd_mcse",
+                 "rmse",
+                 "rmse_mcse",
+                 "coverage_reported",
+                 "coverage_reported_mcse",
+                 "n_reported",
+                 "coverage_delta",
+                 "coverage_delta_mcse",
+                 "n_delta",
+                 "rms_se_reported",
+                 "rms_se_delta"});
     for (const ConfigStudy& c : r.configs) {
       const std::vector<std::string> head = {estimation::ToString(c.config.form),
                                              estimation::WeightsLabel(c.config.weights)};
-      const std::vector<std::string> counts = {
-          std::to_string(c.fits), std::to_string(c.converged), std::to_string(c.on_bound),
-          std::to_string(c.rank_deficient), std::to_string(c.failed)};
+      const std::vector<std::string> counts = {std::to_string(c.fits),
+                                               std::to_string(c.converged),
+                                               std::to_string(c.on_bound),
+                                               std::to_string(c.rank_deficient),
+                                               std::to_string(c.failed)};
       const std::pair<const char*, const estimation::QuantityStudy*> qs[] = {
           {"af", &c.af}, {"dgf", &c.dgf}, {"bf_sp", &c.bf_sp}};
       for (const auto& [name, q] : qs) {
@@ -281,8 +331,15 @@ int RunMonteCarloMode(const StudyArgs& a) {
         row.push_back(estimation::ToString(c.reference.status));
         row.push_back(std::to_string(s.n));
         row.insert(row.end(), counts.begin(), counts.end());
-        for (double x : {s.mean, s.bias, s.bias_mcse, s.sd, s.sd_mcse, s.rmse, s.rmse_mcse,
-                         q->coverage_reported.p, q->coverage_reported.mcse}) {
+        for (double x : {s.mean,
+                         s.bias,
+                         s.bias_mcse,
+                         s.sd,
+                         s.sd_mcse,
+                         s.rmse,
+                         s.rmse_mcse,
+                         q->coverage_reported.p,
+                         q->coverage_reported.mcse}) {
           row.push_back(NumberCell(x));
         }
         row.push_back(std::to_string(q->coverage_reported.n));
@@ -319,15 +376,15 @@ int RunMonteCarloMode(const StudyArgs& a) {
   std::ostringstream md;
   md << "## pmbc estimator-study --mode monte-carlo\n\n"
      << WastewaterLine(o.wastewater, o.operating_point) << "; BF "
-     << Sig(o.operating_point.base_flow_lpm, 6) << " L/min, split " << Sig(o.operating_point.split, 6)
-     << "\n\n"
+     << Sig(o.operating_point.base_flow_lpm, 6) << " L/min, split "
+     << Sig(o.operating_point.split, 6) << "\n\n"
      << "noise-free readings (in/mid/out): pH " << Sig(r.truth.ph[0], 5) << " / "
      << Sig(r.truth.ph[1], 5) << " / " << Sig(r.truth.ph[2], 5) << ", base 0 / "
      << Sig(r.truth.base[1], 5) << " / " << Sig(r.truth.base[2], 5) << " mol/L\n\n"
      << "noise: " << estimation::ToString(o.noise.kind) << ", "
      << estimation::ToString(o.noise.readings) << " readings of sd " << Sig(r.reading_sd, 6)
-     << " pH (meter sd " << Sig(o.noise.meter_sd, 6) << "); pH residual's sd "
-     << Sig(r.fit_sd, 6) << " pH; " << o.replicates << " replicates, seed " << o.seed
+     << " pH (meter sd " << Sig(o.noise.meter_sd, 6) << "); pH residual's sd " << Sig(r.fit_sd, 6)
+     << " pH; " << o.replicates << " replicates, seed " << o.seed
      << " (PCG64, stream = replicate; every form sees the same readings)\n\n"
      << "base flow that brings the true effluent to pH " << Sig(o.fit.setpoint_ph, 4)
      << " at this split: " << Sig(r.true_bf_for_setpoint, 6) << " L/min\n\n"
@@ -360,9 +417,9 @@ int RunMonteCarloMode(const StudyArgs& a) {
   for (const ConfigStudy& c : r.configs) {
     md << "| " << estimation::ToString(c.config.form) << " | "
        << estimation::WeightsLabel(c.config.weights) << " | "
-       << estimation::ToString(c.reference.status) << " | " << c.converged << " | "
-       << c.on_bound << " | " << c.rank_deficient << " | " << c.failed << " | "
-       << Percent(c.joint_reported) << " | " << Percent(c.joint_delta) << " |\n";
+       << estimation::ToString(c.reference.status) << " | " << c.converged << " | " << c.on_bound
+       << " | " << c.rank_deficient << " | " << c.failed << " | " << Percent(c.joint_reported)
+       << " | " << Percent(c.joint_delta) << " |\n";
   }
   md << "\nwritten to " << a.out_path << (a.fits_out.empty() ? "" : " and " + a.fits_out) << "\n";
   WriteSummary(a, md.str());
@@ -399,31 +456,46 @@ int RunIdentifiabilityMode(const StudyArgs& a) {
   const std::vector<estimation::IdentifiabilityCell> cells = estimation::IdentifiabilityMap(o);
 
   WriteFileAtomically(a.out_path, [&](std::ostream& os) {
-    WriteCsvRow(os, {"weights", "mid_ph", "out_ph", "reachable", "base_flow_lpm", "split",
-                     "ph_in", "status", "identifiable", "af_mol_per_l", "dgf_cal_per_mol",
-                     "af_se", "dgf_se", "corr_af_dgf", "cond_jtj", "af_profile_lo",
-                     "af_profile_hi", "af_profile_open", "dgf_profile_lo", "dgf_profile_hi",
-                     "dgf_profile_open", "bf_sp_lpm", "bf_sp_se", "true_bf_lpm", "bf_sp_error_lpm",
-                     "reason"});
+    WriteCsvRow(os, {"weights",          "mid_ph",          "out_ph",          "reachable",
+                     "base_flow_lpm",    "split",           "ph_in",           "status",
+                     "identifiable",     "af_mol_per_l",    "dgf_cal_per_mol", "af_se",
+                     "dgf_se",           "corr_af_dgf",     "cond_jtj",        "af_profile_lo",
+                     "af_profile_hi",    "af_profile_open", "dgf_profile_lo",  "dgf_profile_hi",
+                     "dgf_profile_open", "bf_sp_lpm",       "bf_sp_se",        "true_bf_lpm",
+                     "bf_sp_error_lpm",  "reason"});
     for (const auto& c : cells) {
       const estimation::Identifiability& id = c.assessment;
       const bool r = c.reachable;
       const auto open = [r](const estimation::ProfileInterval& p) {
         return r && p.ok ? std::string(p.lower_at_bound || p.upper_at_bound ? "1" : "0") : "";
       };
-      WriteCsvRow(os, {estimation::WeightsLabel(c.weights), FormatDouble(c.mid_ph),
-                       FormatDouble(c.out_ph), r ? "1" : "0",
-                       r ? NumberCell(c.operating_point.base_flow_lpm) : "",
-                       r ? NumberCell(c.operating_point.split) : "",
-                       r ? NumberCell(c.readings.ph[0]) : "",
-                       r ? estimation::ToString(id.fit.status) : "", r && id.identifiable ? "1" : "0",
-                       r ? NumberCell(id.fit.acid.af) : "", r ? NumberCell(id.fit.acid.dgf) : "",
-                       NumberCell(c.se_af), NumberCell(c.se_dgf), NumberCell(id.correlation),
-                       NumberCell(id.cond_jtj), NumberCell(id.af.lower), NumberCell(id.af.upper),
-                       open(id.af), NumberCell(id.dgf.lower), NumberCell(id.dgf.upper),
-                       open(id.dgf), NumberCell(c.bf_sp_lpm), NumberCell(c.se_bf_sp),
-                       NumberCell(c.true_bf_lpm), NumberCell(c.bf_sp_error_lpm),
-                       TextCell(r ? id.reason : c.unreachable)});
+      WriteCsvRow(os,
+                  {estimation::WeightsLabel(c.weights),
+                   FormatDouble(c.mid_ph),
+                   FormatDouble(c.out_ph),
+                   r ? "1" : "0",
+                   r ? NumberCell(c.operating_point.base_flow_lpm) : "",
+                   r ? NumberCell(c.operating_point.split) : "",
+                   r ? NumberCell(c.readings.ph[0]) : "",
+                   r ? estimation::ToString(id.fit.status) : "",
+                   r && id.identifiable ? "1" : "0",
+                   r ? NumberCell(id.fit.acid.af) : "",
+                   r ? NumberCell(id.fit.acid.dgf) : "",
+                   NumberCell(c.se_af),
+                   NumberCell(c.se_dgf),
+                   NumberCell(id.correlation),
+                   NumberCell(id.cond_jtj),
+                   NumberCell(id.af.lower),
+                   NumberCell(id.af.upper),
+                   open(id.af),
+                   NumberCell(id.dgf.lower),
+                   NumberCell(id.dgf.upper),
+                   open(id.dgf),
+                   NumberCell(c.bf_sp_lpm),
+                   NumberCell(c.se_bf_sp),
+                   NumberCell(c.true_bf_lpm),
+                   NumberCell(c.bf_sp_error_lpm),
+                   TextCell(r ? id.reason : c.unreachable)});
     }
   });
 
@@ -440,8 +512,8 @@ int RunIdentifiabilityMode(const StudyArgs& a) {
      << " L/min), in % (the model's error when it extrapolates from readings taken there). "
         "Third: log10 cond(J'J) of the column-scaled Jacobian.\n";
   const std::size_t nm = o.mid_ph.size(), no = o.out_ph.size();
-  const char* titles[] = {": dGf profile half-width [cal/mol]", ": BF_sp error [%]",
-                          ": log10 cond(J'J)"};
+  const char* titles[] = {
+      ": dGf profile half-width [cal/mol]", ": BF_sp error [%]", ": log10 cond(J'J)"};
   for (std::size_t w = 0; w < o.weight_sets.size(); ++w) {
     int reach = 0, ident = 0;
     for (int table = 0; table < 3; ++table) {
@@ -521,8 +593,8 @@ int RunReplayMode(const StudyArgs& a) {
     in.true_ph = in.controller;
     in.true_ph.ph = r.ph_true;
     // The pass ran with the previous pass's valve output and split, and its own true AF.
-    in.noise_free = estimation::NoiseFreeReadings(r.ph_true, r.af_lpm, b.base_flow_lpm, b.split,
-                                                  fo.base_concentration, r.t_in_k, r.t_out_k);
+    in.noise_free = estimation::NoiseFreeReadings(
+        r.ph_true, r.af_lpm, b.base_flow_lpm, b.split, fo.base_concentration, r.t_in_k, r.t_out_k);
     in.true_flows = in.noise_free;
     in.true_flows.ph = r.ph_filt;
     in.previous = {.af = b.af_fict, .dgf = b.dg_fict};
@@ -598,10 +670,9 @@ int RunReplayMode(const StudyArgs& a) {
        << s.controller_unusable << " | " << s.noise_free_unusable << " | " << Sig(s.rms_dlog_af, 3)
        << " | " << Sig(s.rms_ddgf, 3) << " | " << Sig(s.rms_dbf, 3) << " | "
        << Sig(s.rms_dbf_true_ph, 3) << " | " << Sig(s.rms_dbf_true_flows, 3) << " | "
-       << Sig(s.rms_dbf_in_step, 3) << " (" << s.in_step
-       << ") | " << Sig(s.rms_dbf_out_of_step, 3) << " (" << s.out_of_step << ") | "
-       << Percent(s.covered_af) << ", " << Percent(s.covered_dgf) << " | " << matches[c] << " of "
-       << instants.size() << " |\n";
+       << Sig(s.rms_dbf_in_step, 3) << " (" << s.in_step << ") | " << Sig(s.rms_dbf_out_of_step, 3)
+       << " (" << s.out_of_step << ") | " << Percent(s.covered_af) << ", " << Percent(s.covered_dgf)
+       << " | " << matches[c] << " of " << instants.size() << " |\n";
   }
   md << "\nwritten to " << a.out_path << "\n";
   WriteSummary(a, md.str());
@@ -661,13 +732,12 @@ void AddEstimatorStudyCommand(CLI::App& app, CommandAction& action) {
   const auto opt = [&](const char* name, std::string& v, const char* help) {
     return sub->add_option(name, v, help)->capture_default_str();
   };
-  flags->not_replay = {
-      opt("--weak-acid", args->weak_acid, "true weak acid HW [mol/L]"),
-      opt("--strong-acid", args->strong_acid, "true strong acid HS [mol/L]"),
-      opt("--salt", args->salt, "true common-ion salt [mol/L]"),
-      opt("--dg", args->dg, "true weak acid's dG [cal/mol]"),
-      opt("--temperature", args->temperature, "influent temperature [K]"),
-      opt("--wastewater-flow", args->wastewater_flow, "AF [L/min]")};
+  flags->not_replay = {opt("--weak-acid", args->weak_acid, "true weak acid HW [mol/L]"),
+                       opt("--strong-acid", args->strong_acid, "true strong acid HS [mol/L]"),
+                       opt("--salt", args->salt, "true common-ion salt [mol/L]"),
+                       opt("--dg", args->dg, "true weak acid's dG [cal/mol]"),
+                       opt("--temperature", args->temperature, "influent temperature [K]"),
+                       opt("--wastewater-flow", args->wastewater_flow, "AF [L/min]")};
   flags->monte_carlo = {
       opt("--base-flow", args->base_flow, "monte-carlo: BF [L/min]"),
       opt("--split", args->split, "monte-carlo: split BF1/BF [-]"),
@@ -676,19 +746,23 @@ void AddEstimatorStudyCommand(CLI::App& app, CommandAction& action) {
       opt("--noise", args->noise, "monte-carlo: rhinehart (the thesis's formula) or box-muller"),
       opt("--readings", args->readings, "monte-carlo: filtered (0.6/0.4, the controller's) or raw"),
       opt("--meter-sd", args->meter_sd, "monte-carlo: pH-meter noise sd [pH]"),
-      sub->add_option("--fit-sd", args->fit_sd,
+      sub->add_option("--fit-sd",
+                      args->fit_sd,
                       "monte-carlo: the pH residual's sd [pH] (default: the readings' sd)"),
       sub->add_option("--fits-out", args->fits_out, "monte-carlo: CSV of every replicate's fit")
           ->type_name("FILE"),
       sub->add_flag("--no-delta", args->no_delta, "monte-carlo: skip the delta-method covariance")};
   flags->identifiability = {
-      opt("--mid-ph", args->mid_ph, "identifiability: midpoint pH positions FIRST:LAST:STEP or a,b,c"),
+      opt("--mid-ph",
+          args->mid_ph,
+          "identifiability: midpoint pH positions FIRST:LAST:STEP or a,b,c"),
       opt("--out-ph", args->out_ph, "identifiability: effluent pH positions")};
   flags->replay = {
       sub->add_option("--run", args->run_path, "replay: a pmbc run --out CSV")->type_name("FILE"),
       sub->add_option("--from", args->from, "replay: first time [s]"),
       sub->add_option("--to", args->to, "replay: last time [s]"),
-      sub->add_option("--out-of-step", args->out_of_step,
+      sub->add_option("--out-of-step",
+                      args->out_of_step,
                       "replay: max |pH_filt - pH_true| beyond which a pass is out of step [pH] "
                       "(3 sd)")};
   opt("--base-concentration", args->base_concentration, "titrant bc [mol/L]");
@@ -698,9 +772,8 @@ void AddEstimatorStudyCommand(CLI::App& app, CommandAction& action) {
   opt("--weight-sets", args->weight_sets, "weight sets a/b/c,a/b/c,...");
   flags->not_monte_carlo = {
       opt("--ph-sd", args->ph_sd, "identifiability, replay: readings' sd [pH]")};
-  sub->callback([&action, args, flags] {
-    action = [args, flags] { return RunStudy(*args, *flags); };
-  });
+  sub->callback(
+      [&action, args, flags] { action = [args, flags] { return RunStudy(*args, *flags); }; });
 }
 
 }  // namespace pmbc::app

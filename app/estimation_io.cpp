@@ -11,10 +11,11 @@ namespace pmbc::app {
 namespace {
 
 // The run CSV's columns read, in the order of RunCsvRow.
-constexpr const char* kRunColumns[] = {
-    "time_s",   "ph_in",   "ph_mid",   "ph_out",      "ph_in_filt",  "ph_mid_filt", "ph_out_filt",
-    "e_mid_est", "e_out_est", "t_in_k", "t_mid_k",   "t_out_k",     "af_lpm",      "base_flow_lpm",
-    "split",    "af_fict", "dg_fict",  "af_filt_lpm", "bf_filt_lpm", "adapted"};
+constexpr const char* kRunColumns[] = {"time_s",     "ph_in",         "ph_mid",      "ph_out",
+                                       "ph_in_filt", "ph_mid_filt",   "ph_out_filt", "e_mid_est",
+                                       "e_out_est",  "t_in_k",        "t_mid_k",     "t_out_k",
+                                       "af_lpm",     "base_flow_lpm", "split",       "af_fict",
+                                       "dg_fict",    "af_filt_lpm",   "bf_filt_lpm", "adapted"};
 
 }  // namespace
 
@@ -26,7 +27,10 @@ double FlagNumber(std::string_view flag, const std::string& text) {
   return parsed.value;
 }
 
-long long FlagInteger(std::string_view flag, const std::string& text, long long min, long long max) {
+long long FlagInteger(std::string_view flag,
+                      const std::string& text,
+                      long long min,
+                      long long max) {
   long long value = 0;
   const char* const first = text.data();
   const char* const last = first + text.size();
@@ -45,7 +49,8 @@ std::array<double, 3> ParseWeightSet(std::string_view flag, std::string_view tex
   const std::string sep_text(1, sep);
   for (std::size_t i = 0; i < 3; ++i) {
     const std::size_t end = i < 2 ? text.find(sep, start) : text.size();
-    if (end == std::string_view::npos || (i == 2 && text.find(sep, start) != std::string_view::npos)) {
+    if (end == std::string_view::npos ||
+        (i == 2 && text.find(sep, start) != std::string_view::npos)) {
       throw InputError(std::string(flag) + ": \"" + std::string(text) +
                        "\" is not three weights a" + sep_text + "b" + sep_text +
                        "c (influent, midpoint, effluent)");
@@ -57,14 +62,16 @@ std::array<double, 3> ParseWeightSet(std::string_view flag, std::string_view tex
                        DescribeNumberProblem(cell, p.problem));
     }
     if (p.value < 0.0) {
-      throw InputError(std::string(flag) + ": weight \"" + cell + "\" is negative; weights must be >= 0");
+      throw InputError(std::string(flag) + ": weight \"" + cell +
+                       "\" is negative; weights must be >= 0");
     }
     w[i] = p.value;
     sum += p.value;
     start = end + 1;
   }
   if (!(sum > 0.0)) {
-    throw InputError(std::string(flag) + ": \"" + std::string(text) + "\": at least one weight must be > 0");
+    throw InputError(std::string(flag) + ": \"" + std::string(text) +
+                     "\": at least one weight must be > 0");
   }
   return w;
 }
@@ -96,7 +103,8 @@ std::optional<std::string> ReadRunRow(const CsvTable& t, const CsvRow& in, RunCs
     const std::string& cell = in.cells[col];
     const std::string where = CellLocation(t.file, in.line, name);
     const ParsedNumber p = ParseNumberText(cell);
-    if (p.problem != NumberProblem::kNone) return where + ": " + DescribeNumberProblem(cell, p.problem);
+    if (p.problem != NumberProblem::kNone)
+      return where + ": " + DescribeNumberProblem(cell, p.problem);
     const double x = p.value;
     const std::string_view n(name);
     if (n.starts_with("ph_") && !(x >= 0.0 && x <= 14.0)) {

@@ -30,18 +30,18 @@ std::string TextCell(std::string_view text);
 
 //! The columns of a `pmbc run --out` CSV that the estimator saw. [docs/cli.md, The run CSV]
 struct RunCsvRow {
-  int line = 0;                       //!< line in the file [-]
-  double time_s = 0.0;                //!< [s]
-  std::array<double, 3> ph_true{};    //!< ph_in, ph_mid, ph_out [-]
-  std::array<double, 3> ph_filt{};    //!< ph_in_filt, ph_mid_filt, ph_out_filt [-]
-  std::array<double, 3> base_est{};   //!< 0, e_mid_est, e_out_est [mol/L]
+  int line = 0;                      //!< line in the file [-]
+  double time_s = 0.0;               //!< [s]
+  std::array<double, 3> ph_true{};   //!< ph_in, ph_mid, ph_out [-]
+  std::array<double, 3> ph_filt{};   //!< ph_in_filt, ph_mid_filt, ph_out_filt [-]
+  std::array<double, 3> base_est{};  //!< 0, e_mid_est, e_out_est [mol/L]
   double t_in_k = 298.0, t_mid_k = 298.0, t_out_k = 298.0;  //!< [K]
-  double af_lpm = 2.0;                //!< true wastewater flow of the pass [L/min]
-  double base_flow_lpm = 1.11;        //!< valve output after the pass [L/min]
-  double split = 0.6;                 //!< the split after the pass [-]
-  double af_fict = 0.0555, dg_fict = 4750.0;  //!< the model after the pass [mol/L, cal/mol]
+  double af_lpm = 2.0;                           //!< true wastewater flow of the pass [L/min]
+  double base_flow_lpm = 1.11;                   //!< valve output after the pass [L/min]
+  double split = 0.6;                            //!< the split after the pass [-]
+  double af_fict = 0.0555, dg_fict = 4750.0;     //!< the model after the pass [mol/L, cal/mol]
   double af_filt_lpm = 2.0, bf_filt_lpm = 1.11;  //!< filtered flows [L/min]
-  bool adapted = false;               //!< the estimator ran in this pass
+  bool adapted = false;                          //!< the estimator ran in this pass
 };
 
 //! True when the table has the run CSV's columns (ph_in_filt ... adapted).

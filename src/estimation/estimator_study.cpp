@@ -51,8 +51,8 @@ StudyFit FitOnce(const EstimationData& data,
     f.usable = Finite(r.acid.af) && Finite(r.acid.dgf) && r.acid.af > 0.0;
   } else {
     EstimatorOptions eo;
-    eo.residual = config.form == StudyForm::kPh ? ResidualKind::kPh
-                                                : ResidualKind::kInvertedEquilibrium;
+    eo.residual =
+        config.form == StudyForm::kPh ? ResidualKind::kPh : ResidualKind::kInvertedEquilibrium;
     eo.covariance_scaling = config.form == StudyForm::kPh ? CovarianceScaling::kRaw
                                                           : CovarianceScaling::kResidualVariance;
     eo.weights = config.weights;
@@ -126,9 +126,7 @@ double MixedPh(const TrueWastewater& w, const OperatingPoint& op, double base_fl
   return model::SolveSpeciation(c, w.dg_cal_per_mol, t).ph;
 }
 
-std::optional<double> BaseFlowForPh(const TrueWastewater& w,
-                                    const OperatingPoint& op,
-                                    double ph) {
+std::optional<double> BaseFlowForPh(const TrueWastewater& w, const OperatingPoint& op, double ph) {
   if (!Finite(ph)) return std::nullopt;
   const double ph0 = MixedPh(w, op, 0.0);
   if (ph < ph0) return std::nullopt;
@@ -287,7 +285,8 @@ ReadingNoise::ReadingNoise(const NoiseOptions& options, model::RandomStream& rng
     : o_(options), rng_(rng) {}
 
 double ReadingNoise::Raw() {
-  if (o_.kind == NoiseKind::kRhinehart) return model::RhinehartGaussian(rng_.Uniform(), o_.meter_sd);
+  if (o_.kind == NoiseKind::kRhinehart)
+    return model::RhinehartGaussian(rng_.Uniform(), o_.meter_sd);
   if (has_spare_) {
     has_spare_ = false;
     return spare_;
@@ -410,12 +409,15 @@ MonteCarloResult RunMonteCarlo(const MonteCarloOptions& o,
   }
 
   // Is `f`'s interval for quantity q hit, and the joint ellipse in (Af, dGf)?
-  const auto covered = [](const Eigen::Vector3d& est, const Eigen::Vector3d& ref,
-                          const Eigen::Matrix3d& cov, double q, int i) {
-    return std::abs(est(i) - ref(i)) <= q * std::sqrt(cov(i, i));
-  };
-  const auto in_ellipse = [](const Eigen::Vector3d& est, const Eigen::Vector3d& ref,
-                             const Eigen::Matrix3d& cov, double threshold) {
+  const auto covered = [](const Eigen::Vector3d& est,
+                          const Eigen::Vector3d& ref,
+                          const Eigen::Matrix3d& cov,
+                          double q,
+                          int i) { return std::abs(est(i) - ref(i)) <= q * std::sqrt(cov(i, i)); };
+  const auto in_ellipse = [](const Eigen::Vector3d& est,
+                             const Eigen::Vector3d& ref,
+                             const Eigen::Matrix3d& cov,
+                             double threshold) {
     const Eigen::Vector2d d = (est - ref).head<2>();
     const Eigen::Matrix2d c = cov.topLeftCorner<2, 2>();
     const double det = c.determinant();
@@ -469,8 +471,7 @@ MonteCarloResult RunMonteCarlo(const MonteCarloOptions& o,
       }
       if (f.has_reported) {
         ++a.joint_rep_n;
-        const double thr =
-            f.reported_quantile == kZ95 ? kChiSquare95TwoDof : kJoint95OneDof;
+        const double thr = f.reported_quantile == kZ95 ? kChiSquare95TwoDof : kJoint95OneDof;
         if (in_ellipse(est, ref, f.reported, thr)) ++a.joint_rep_hits;
       }
       if (f.has_delta) {
@@ -509,7 +510,8 @@ EstimationData NoiseFreeReadings(const std::array<double, kNumPoints>& true_ph,
   const double af = wastewater_flow_lpm;
   const double bf1 = split * base_flow_lpm;
   d.ph = true_ph;
-  d.base = {0.0, base_concentration * bf1 / (af + bf1),
+  d.base = {0.0,
+            base_concentration * bf1 / (af + bf1),
             base_concentration * base_flow_lpm / (af + base_flow_lpm)};
   d.influent_temperature_k = influent_temperature_k;
   d.effluent_temperature_k = effluent_temperature_k;
@@ -522,10 +524,11 @@ EstimationData NoiseFreeReadings(const std::array<double, kNumPoints>& true_ph,
 ReplayFit FitReplayInstant(const ReplayInstant& instant,
                            const StudyConfig& config,
                            const StudyFitOptions& options) {
-  return ReplayFit{.controller = FitForStudy(instant.controller, config, options, instant.previous),
-                   .true_ph = FitForStudy(instant.true_ph, config, options, instant.previous),
-                   .true_flows = FitForStudy(instant.true_flows, config, options, instant.previous),
-                   .noise_free = FitForStudy(instant.noise_free, config, options, instant.previous)};
+  return ReplayFit{
+      .controller = FitForStudy(instant.controller, config, options, instant.previous),
+      .true_ph = FitForStudy(instant.true_ph, config, options, instant.previous),
+      .true_flows = FitForStudy(instant.true_flows, config, options, instant.previous),
+      .noise_free = FitForStudy(instant.noise_free, config, options, instant.previous)};
 }
 
 double OutOfStep(const ReplayInstant& instant) {

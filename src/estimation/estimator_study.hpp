@@ -247,9 +247,9 @@ std::optional<std::string> Validate(const MonteCarloOptions& o);
 
 //! One quantity (Af, dGf or BF_sp) of one config.
 struct QuantityStudy {
-  SampleStats stats;            //!< over the usable fits, against the noise-free fit
-  Proportion coverage_reported; //!< 95 % intervals from the estimator's covariance
-  Proportion coverage_delta;    //!< 95 % intervals from the delta method
+  SampleStats stats;                   //!< over the usable fits, against the noise-free fit
+  Proportion coverage_reported;        //!< 95 % intervals from the estimator's covariance
+  Proportion coverage_delta;           //!< 95 % intervals from the delta method
   double rms_se_reported = kStudyNaN;  //!< sqrt(mean SE^2) of the reported SE
   double rms_se_delta = kStudyNaN;
 };
@@ -266,15 +266,15 @@ struct ConfigStudy {
 //! One replicate's fit, for a per-fit CSV.
 struct ReplicateFit {
   int replicate = 0;
-  std::size_t config = 0;  //!< index into MonteCarloOptions::configs
+  std::size_t config = 0;               //!< index into MonteCarloOptions::configs
   std::array<double, kNumPoints> ph{};  //!< the noisy readings
   StudyFit fit;
 };
 
 struct MonteCarloResult {
-  EstimationData truth;             //!< the noise-free readings
-  double reading_sd = kStudyNaN;    //!< sd of the readings drawn [pH]
-  double fit_sd = kStudyNaN;        //!< the pH residual's sd [pH]
+  EstimationData truth;           //!< the noise-free readings
+  double reading_sd = kStudyNaN;  //!< sd of the readings drawn [pH]
+  double fit_sd = kStudyNaN;      //!< the pH residual's sd [pH]
   //! The base flow [L/min] that brings the true effluent to the setpoint at the given split
   //! (what a perfect model's SSINV would give); NaN when not reachable.
   double true_bf_for_setpoint = kStudyNaN;
@@ -321,15 +321,15 @@ ReplayFit FitReplayInstant(const ReplayInstant& instant,
 struct ReplaySummary {
   StudyConfig config;
   int instants = 0;
-  int both_usable = 0;             //!< controller's and noise-free fits both usable
-  int controller_unusable = 0;     //!< the controller's fit not usable, the noise-free one usable
-  int noise_free_unusable = 0;     //!< the noise-free fit not usable
+  int both_usable = 0;          //!< controller's and noise-free fits both usable
+  int controller_unusable = 0;  //!< the controller's fit not usable, the noise-free one usable
+  int noise_free_unusable = 0;  //!< the noise-free fit not usable
   //! Over instants where both are usable: rms and max of the differences, controller minus
   //! noise-free, of log(Af) [-], dGf [cal/mol], BF_sp [L/min]; and with the true pH only.
   double rms_dlog_af = kStudyNaN, max_dlog_af = kStudyNaN;
   double rms_ddgf = kStudyNaN, max_ddgf = kStudyNaN;
   double rms_dbf = kStudyNaN, max_dbf = kStudyNaN;
-  double rms_dbf_true_ph = kStudyNaN;  //!< true pH + the controller's e and flows
+  double rms_dbf_true_ph = kStudyNaN;     //!< true pH + the controller's e and flows
   double rms_dbf_true_flows = kStudyNaN;  //!< filtered pH + the true flows' e and flows
   //! The same rms of dBF_sp split by how far the filtered readings are out of step with
   //! the true pH: max_i |pH_filt,i - pH_true,i| <= or > `out_of_step_ph`.

@@ -125,8 +125,7 @@ ProfileInterval ProfileLikelihoodInterval(std::span<const Observation> obs,
     throw std::invalid_argument("profile options: level, step and tolerance must be > 0");
   }
   ProfileInterval p;
-  if (!Finite(mle.cost) || !Finite(mle.acid.af) || !Finite(mle.acid.dgf) ||
-      !(mle.acid.af > 0.0)) {
+  if (!Finite(mle.cost) || !Finite(mle.acid.af) || !Finite(mle.acid.dgf) || !(mle.acid.af > 0.0)) {
     return p;
   }
   const Coordinate c{.parameter = parameter,
@@ -177,8 +176,7 @@ Identifiability AssessIdentifiability(std::span<const Observation> obs,
     a.cond_jtj = 1.0 / (cov.singular_value_ratio * cov.singular_value_ratio);
   }
   if (cov.computed) {
-    a.correlation = cov.covariance(0, 1) /
-                    std::sqrt(cov.covariance(0, 0) * cov.covariance(1, 1));
+    a.correlation = cov.covariance(0, 1) / std::sqrt(cov.covariance(0, 0) * cov.covariance(1, 1));
   }
   std::ostringstream why;
   switch (a.fit.status) {
@@ -186,26 +184,26 @@ Identifiability AssessIdentifiability(std::span<const Observation> obs,
       why << "the pH-residual fit failed: " << a.fit.message;
       break;
     case EstimationStatus::kRankDeficient:
-      why << "the Jacobian is rank-deficient (sigma_min/sigma_max "
-          << cov.singular_value_ratio << "): the readings fix at most one combination of Af and dGf";
+      why << "the Jacobian is rank-deficient (sigma_min/sigma_max " << cov.singular_value_ratio
+          << "): the readings fix at most one combination of Af and dGf";
       break;
     case EstimationStatus::kOnBound:
-      why << "the best fit lies on the bound " << ToString(a.fit.bounds)
-          << " of the parameter box";
+      why << "the best fit lies on the bound " << ToString(a.fit.bounds) << " of the parameter box";
       break;
     case EstimationStatus::kConverged: {
       a.af = ProfileLikelihoodInterval(obs, o, a.fit, FitParameter::kAf, profile);
       a.dgf = ProfileLikelihoodInterval(obs, o, a.fit, FitParameter::kDgf, profile);
-      const auto describe = [&why](const ProfileInterval& p, const char* name,
-                                   const char* unit, double lo, double hi) {
-        if (!p.ok) {
-          why << "the profile of " << name << " could not be evaluated";
-        } else if (p.lower_at_bound || p.upper_at_bound) {
-          why << "the 95 % profile-likelihood interval of " << name << " reaches the box ("
-              << (p.lower_at_bound ? lo : p.lower) << " to " << (p.upper_at_bound ? hi : p.upper)
-              << " " << unit << ")";
-        }
-      };
+      const auto describe =
+          [&why](
+              const ProfileInterval& p, const char* name, const char* unit, double lo, double hi) {
+            if (!p.ok) {
+              why << "the profile of " << name << " could not be evaluated";
+            } else if (p.lower_at_bound || p.upper_at_bound) {
+              why << "the 95 % profile-likelihood interval of " << name << " reaches the box ("
+                  << (p.lower_at_bound ? lo : p.lower) << " to "
+                  << (p.upper_at_bound ? hi : p.upper) << " " << unit << ")";
+            }
+          };
       describe(a.dgf, "dGf", "cal/mol", o.bounds.dgf_min, o.bounds.dgf_max);
       if (why.tellp() == 0) describe(a.af, "Af", "mol/L", o.bounds.af_min, o.bounds.af_max);
       break;

@@ -56,7 +56,7 @@ struct Identifiability {
   //! The fit converged inside the box and both profile intervals are bounded by the data
   //! (neither reaches the box).
   bool identifiable = false;
-  std::string reason;  //!< why not, in words; empty when identifiable
+  std::string reason;    //!< why not, in words; empty when identifiable
   EstimationResult fit;  //!< the pH-residual fit the assessment rests on
   //! cond(J'J) of the column-scaled Jacobian = (sigma_max / sigma_min)^2 [-]; with two
   //! parameters it carries the same information as the correlation: (1 + |rho|)/(1 - |rho|).
@@ -81,8 +81,8 @@ struct IdentifiabilityOptions {
   std::vector<double> mid_ph;  //!< midpoint pH positions [-]
   std::vector<double> out_ph;  //!< effluent pH positions [-]
   std::vector<std::array<double, kNumPoints>> weight_sets = {{0.333333, 0.333333, 0.333333}};
-  double ph_sd = 0.0785584;  //!< the readings' sd [pH]
-  double setpoint_ph = 7.0;  //!< for the base set point's SE [pH]
+  double ph_sd = 0.0785584;         //!< the readings' sd [pH]
+  double setpoint_ph = 7.0;         //!< for the base set point's SE [pH]
   double base_concentration = 0.1;  //!< the controller's bc in SSINV [mol/L]
   ProfileOptions profile;
 };
@@ -93,15 +93,15 @@ struct IdentifiabilityCell {
   double mid_ph = kStudyNaN;  //!< the position asked for [-]
   double out_ph = kStudyNaN;
   std::array<double, kNumPoints> weights{};
-  bool reachable = false;  //!< a base flow and a split in [0, 1] reach both positions
-  std::string unreachable;  //!< why not
+  bool reachable = false;          //!< a base flow and a split in [0, 1] reach both positions
+  std::string unreachable;         //!< why not
   OperatingPoint operating_point;  //!< the solved BF and split
   EstimationData readings;         //!< the noise-free readings there
   Identifiability assessment;
-  double se_af = kStudyNaN;     //!< [mol/L]
-  double se_dgf = kStudyNaN;    //!< [cal/mol]
-  double bf_sp_lpm = kStudyNaN; //!< SSINV(setpoint) at the fit [L/min]
-  double se_bf_sp = kStudyNaN;  //!< its SE by the gradient of SSINV [L/min]
+  double se_af = kStudyNaN;      //!< [mol/L]
+  double se_dgf = kStudyNaN;     //!< [cal/mol]
+  double bf_sp_lpm = kStudyNaN;  //!< SSINV(setpoint) at the fit [L/min]
+  double se_bf_sp = kStudyNaN;   //!< its SE by the gradient of SSINV [L/min]
   //! The base flow that brings the true effluent to the setpoint [L/min] (the same for every
   //! cell), and bf_sp_lpm minus it: the model's error when SSINV extrapolates from readings
   //! taken elsewhere on the curve to the setpoint. NaN when the setpoint is not reachable.

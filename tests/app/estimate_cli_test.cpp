@@ -2,7 +2,9 @@
 // each instant (thesis and Ceres estimators), a point log gives the estimate, a fitted curve
 // and standard errors, readings on one plateau give 'not identifiable', and every bad input
 // exits 2 naming its line, with no file written.
+
 #include <cmath>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -31,7 +33,8 @@ std::vector<std::string> Cells(const std::string& line) {
   std::size_t start = 0;
   for (;;) {
     const std::size_t comma = line.find(',', start);
-    cells.push_back(line.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
+    cells.push_back(
+        line.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
     if (comma == std::string::npos) break;
     start = comma + 1;
   }
@@ -49,11 +52,14 @@ Table ReadTable(const std::filesystem::path& p) {
 
 // A titration of one weak acid (0.05 mol/L, dG 5000 cal/mol) without dilution, as a point
 // log: pmbc titrate's output relabelled.
-std::string PointLog(const ScratchDir& dir, const std::string& base_min, const std::string& base_max,
+std::string PointLog(const ScratchDir& dir,
+                     const std::string& base_min,
+                     const std::string& base_max,
                      int points) {
-  const RunResult r = RunPmbc(dir, "titrate --weak-acid 0.05 --strong-acid 0 --salt 0 --base-min " +
-                                       base_min + " --base-max " + base_max + " --points " +
-                                       std::to_string(points) + " --out t.csv");
+  const RunResult r = RunPmbc(dir,
+                              "titrate --weak-acid 0.05 --strong-acid 0 --salt 0 --base-min " +
+                                  base_min + " --base-max " + base_max + " --points " +
+                                  std::to_string(points) + " --out t.csv");
   EXPECT_EQ(r.exit_code, 0) << r.err;
   const Table t = ReadTable(dir / "t.csv");
   std::string log = "point,ph,base_mol_per_l,temperature_k,time_s\n";
@@ -68,6 +74,8 @@ struct RunCase {
   std::string estimate_flags;  // the same estimator for pmbc estimate
   std::string name;
 };
+
+void PrintTo(const RunCase& c, std::ostream* os) { *os << c.name; }
 
 class RecoversTheControllersFit : public ::testing::TestWithParam<RunCase> {};
 
@@ -99,8 +107,10 @@ INSTANTIATE_TEST_SUITE_P(
     RecoversTheControllersFit,
     ::testing::Values(RunCase{"", "--estimator thesis", "Thesis"},
                       RunCase{"--estimator ceres", "--residual inverted", "CeresInverted"},
-                      RunCase{"--estimator ceres --residual ph --split computed --weights 0.1,0.4,0.5",
-                              "--residual ph --weights 0.1,0.4,0.5", "CeresPhComputedSplit"}),
+                      RunCase{
+                          "--estimator ceres --residual ph --split computed --weights 0.1,0.4,0.5",
+                          "--residual ph --weights 0.1,0.4,0.5",
+                          "CeresPhComputedSplit"}),
     [](const auto& info) { return info.param.name; });
 
 TEST(EstimateCli, AWindowOfOnePassIsThatPassesFit) {
@@ -117,8 +127,9 @@ TEST(EstimateCli, AWindowOfOnePassIsThatPassesFit) {
     }
   }
   ASSERT_FALSE(time.empty());
-  const RunResult r = RunPmbc(dir, "estimate --in run.csv --out est.csv --residual inverted --from " +
-                                       time + " --to " + time);
+  const RunResult r = RunPmbc(
+      dir,
+      "estimate --in run.csv --out est.csv --residual inverted --from " + time + " --to " + time);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const Table t = ReadTable(dir / "est.csv");
   ASSERT_EQ(t.rows.size(), 1u);
@@ -131,7 +142,8 @@ TEST(EstimateCli, PointLogGivesTheAcidWithStandardErrorsAndTheCurve) {
   ScratchDir dir;
   WriteText(dir / "log.csv", PointLog(dir, "0", "0.06", 13));
   const RunResult r = RunPmbc(
-      dir, "estimate --in log.csv --out est.csv --curve curve.csv --dilution none --curve-points 11");
+      dir,
+      "estimate --in log.csv --out est.csv --curve curve.csv --dilution none --curve-points 11");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_TRUE(Contains(r.out, "13 readings in 1 fit"));
   const Table t = ReadTable(dir / "est.csv");
@@ -151,7 +163,8 @@ TEST(EstimateCli, PointLogGivesTheAcidWithStandardErrorsAndTheCurve) {
   EXPECT_NEAR(std::stod(curve.rows[0][4]), 2.49838, 1e-4);  // the acid alone
   // --from/--to picks rows by time_s; --by-time fits each instant (one reading: not
   // identifiable).
-  const RunResult w = RunPmbc(dir, "estimate --in log.csv --out w.csv --dilution none --from 2 --to 9");
+  const RunResult w =
+      RunPmbc(dir, "estimate --in log.csv --out w.csv --dilution none --from 2 --to 9");
   ASSERT_EQ(w.exit_code, 0) << w.err;
   EXPECT_EQ(ReadTable(dir / "w.csv").rows[0][2], "8");
   const RunResult b = RunPmbc(dir, "estimate --in log.csv --out b.csv --dilution none --by-time");
@@ -192,6 +205,8 @@ struct BadInput {
   std::string message;
 };
 
+void PrintTo(const BadInput& c, std::ostream* os) { *os << c.name; }
+
 class EstimateBadInput : public ::testing::TestWithParam<BadInput> {};
 
 TEST_P(EstimateBadInput, ExitsTwoNamingTheRowAndWritesNothing) {
@@ -211,38 +226,67 @@ INSTANTIATE_TEST_SUITE_P(
     Inputs,
     EstimateBadInput,
     ::testing::Values(
-        BadInput{"NaN", kHeader + kGood + "out,nan,0.03,298,1\n", "",
+        BadInput{"NaN",
+                 kHeader + kGood + "out,nan,0.03,298,1\n",
+                 "",
                  "log.csv line 5, column 'ph': \"nan\" is not a finite number"},
-        BadInput{"PhAbove14", kHeader + kGood + "out,14.5,0.03,298,1\n", "",
+        BadInput{"PhAbove14",
+                 kHeader + kGood + "out,14.5,0.03,298,1\n",
+                 "",
                  "log.csv line 5, column 'ph': pH 14.5 is outside 0-14"},
-        BadInput{"NegativePh", kHeader + "in,-0.2,0,298,0\n" + kGood, "",
+        BadInput{"NegativePh",
+                 kHeader + "in,-0.2,0,298,0\n" + kGood,
+                 "",
                  "log.csv line 2, column 'ph': pH -0.2 is outside 0-14"},
-        BadInput{"NegativeBase", kHeader + kGood + "mid,4,-0.01,298,1\n", "",
+        BadInput{"NegativeBase",
+                 kHeader + kGood + "mid,4,-0.01,298,1\n",
+                 "",
                  "log.csv line 5, column 'base_mol_per_l': \"-0.01\" is negative"},
-        BadInput{"UnknownPoint", kHeader + "inlet,2.5,0,298,0\n", "",
+        BadInput{"UnknownPoint",
+                 kHeader + "inlet,2.5,0,298,0\n",
+                 "",
                  "log.csv line 2, column 'point': \"inlet\" is not a point; choose in, mid or out"},
-        BadInput{"Malformed", kHeader + "in,2.5x,0,298,0\n", "",
+        BadInput{"Malformed",
+                 kHeader + "in,2.5x,0,298,0\n",
+                 "",
                  "log.csv line 2, column 'ph': \"2.5x\" is not a number"},
-        BadInput{"TemperatureOutsideFit", kHeader + "in,2.5,0,350,0\n", "",
+        BadInput{"TemperatureOutsideFit",
+                 kHeader + "in,2.5,0,350,0\n",
+                 "",
                  "350 K is outside 273-333 K"},
         BadInput{"TemperatureZero", kHeader + "in,2.5,0,0,0\n", "", "is not a temperature"},
-        BadInput{"BaseAboveTitrant", kHeader + "out,12,0.2,298,0\n", "",
+        BadInput{"BaseAboveTitrant",
+                 kHeader + "out,12,0.2,298,0\n",
+                 "",
                  "is not below the titrant's 0.1 mol/L"},
-        BadInput{"BadDilution", "point,ph,base_mol_per_l,temperature_k,dilution\nin,2.5,0,298,1.5\n",
-                 "", "column 'dilution': 1.5 is outside (0, 1]"},
-        BadInput{"MissingColumn", "point,ph,temperature_k\nin,2.5,298\n", "",
+        BadInput{"BadDilution",
+                 "point,ph,base_mol_per_l,temperature_k,dilution\nin,2.5,0,298,1.5\n",
+                 "",
+                 "column 'dilution': 1.5 is outside (0, 1]"},
+        BadInput{"MissingColumn",
+                 "point,ph,temperature_k\nin,2.5,298\n",
+                 "",
                  "column 'base_mol_per_l': missing from the header"},
-        BadInput{"WindowWithoutTime", "point,ph,base_mol_per_l,temperature_k\nin,2.5,0,298\n",
-                 "--from 1", "--from, --to and --by-time need a time_s column"},
+        BadInput{"WindowWithoutTime",
+                 "point,ph,base_mol_per_l,temperature_k\nin,2.5,0,298\n",
+                 "--from 1",
+                 "--from, --to and --by-time need a time_s column"},
         BadInput{"EmptyWindow", kHeader + kGood, "--from 5 --to 6", "no readings to fit"},
         BadInput{"ToBeforeFrom", kHeader + kGood, "--from 5 --to 1", "--to: 1 s is before --from"},
-        BadInput{"ThesisOnAPointLog", kHeader + kGood, "--estimator thesis",
+        BadInput{"ThesisOnAPointLog",
+                 kHeader + kGood,
+                 "--estimator thesis",
                  "AdaptPar needs the controller's flows and split"},
-        BadInput{"ResidualWithThesis", kHeader + kGood, "--estimator thesis --residual ph",
+        BadInput{"ResidualWithThesis",
+                 kHeader + kGood,
+                 "--estimator thesis --residual ph",
                  "--residual, --covariance and --start apply to --estimator ceres"},
-        BadInput{"AdaptedOnlyOnAPointLog", kHeader + kGood, "--adapted-only",
-                 "is not a pmbc run CSV"},
-        BadInput{"BadWeights", kHeader + kGood, "--weights 1,2", "--weights: \"1,2\" is not three weights"},
+        BadInput{
+            "AdaptedOnlyOnAPointLog", kHeader + kGood, "--adapted-only", "is not a pmbc run CSV"},
+        BadInput{"BadWeights",
+                 kHeader + kGood,
+                 "--weights 1,2",
+                 "--weights: \"1,2\" is not three weights"},
         BadInput{"BadSd", kHeader + kGood, "--ph-sd 0", "--ph-sd: 0 must be > 0 pH"},
         BadInput{"BadResidual", kHeader + kGood, "--residual log", "--residual"},
         BadInput{"EmptyFile", "", "", "the file is empty"}),

@@ -1,6 +1,8 @@
 // `pmbc estimator-study` through the binary: each mode writes its CSV and a Markdown
 // summary, the same seed gives the same bytes, replay on a thesis run refits the run's own
 // model at every instant, and bad flags exit 2 with no file written.
+
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -33,7 +35,7 @@ TEST(EstimatorStudyCli, MonteCarloIsSeededAndReproducible) {
   EXPECT_TRUE(Contains(a.out, "### dGf [cal/mol]"));
   EXPECT_TRUE(Contains(a.out, "| ph | 0.1/0.4/0.5 | 40 |"));
   EXPECT_TRUE(Contains(SplitLines(ReadText(dir / "a.csv"))[0],
-                       "form,weights,quantity,reference,n,fits"));
+                       "form,weights,quantity,reference,reference_status,n,fits"));
 }
 
 TEST(EstimatorStudyCli, IdentifiabilityMapsTheGrid) {
@@ -80,6 +82,8 @@ struct BadFlags {
   std::string message;
 };
 
+void PrintTo(const BadFlags& c, std::ostream* os) { *os << c.name; }
+
 class EstimatorStudyBadFlags : public ::testing::TestWithParam<BadFlags> {};
 
 TEST_P(EstimatorStudyBadFlags, ExitTwoAndWriteNothing) {
@@ -97,29 +101,47 @@ INSTANTIATE_TEST_SUITE_P(
     EstimatorStudyBadFlags,
     ::testing::Values(
         BadFlags{"UnknownMode", "--mode bootstrap", "--mode"},
-        BadFlags{"OneReplicate", "--replicates 1", "--replicates: \"1\" is not a whole number from 2"},
+        BadFlags{
+            "OneReplicate", "--replicates 1", "--replicates: \"1\" is not a whole number from 2"},
         BadFlags{"NegativeSeed", "--seed -3", "--seed: \"-3\" is not a whole number"},
-        BadFlags{"UnknownNoise", "--noise gauss", "unknown noise 'gauss'; choose rhinehart or box-muller"},
+        BadFlags{"UnknownNoise",
+                 "--noise gauss",
+                 "unknown noise 'gauss'; choose rhinehart or box-muller"},
         BadFlags{"UnknownReadings", "--readings lagged", "unknown readings 'lagged'"},
         BadFlags{"UnknownForm", "--forms ph,newton", "--forms: unknown estimator form 'newton'"},
-        BadFlags{"TwoWeights", "--weight-sets 0.5/0.5", "--weight-sets: \"0.5/0.5\" is not three weights"},
+        BadFlags{"TwoWeights",
+                 "--weight-sets 0.5/0.5",
+                 "--weight-sets: \"0.5/0.5\" is not three weights"},
         BadFlags{"ZeroWeights", "--weight-sets 0/0/0", "at least one weight must be > 0"},
         BadFlags{"SplitAboveOne", "--split 1.2", "split 1.2 must lie in [0, 1]"},
         BadFlags{"NegativeSalt", "--salt -0.001", "--salt: -0.001 is negative"},
         BadFlags{"NanDg", "--dg nan", "--dg: \"nan\" is not a finite number"},
         BadFlags{"NoNoiseNoSd", "--meter-sd 0", "with no noise give the fits' sd with --fit-sd"},
-        BadFlags{"SeedInIdentifiability", "--mode identifiability --seed 3",
+        BadFlags{"SeedInIdentifiability",
+                 "--mode identifiability --seed 3",
                  "--seed applies to --mode monte-carlo only"},
-        BadFlags{"FormsInIdentifiability", "--mode identifiability --forms ph",
+        BadFlags{"FormsInIdentifiability",
+                 "--mode identifiability --forms ph",
                  "--forms does not apply to --mode identifiability"},
-        BadFlags{"MapFlagInMonteCarlo", "--mid-ph 3,4", "--mid-ph applies to --mode identifiability only"},
-        BadFlags{"PhSdInMonteCarlo", "--ph-sd 0.1", "--ph-sd applies to --mode identifiability and replay"},
-        BadFlags{"BadRange", "--mode identifiability --out-ph 7:3:1", "needs STEP > 0 and LAST >= FIRST"},
-        BadFlags{"PhOutside", "--mode identifiability --mid-ph 15", "--mid-ph: pH 15 is outside 0-14"},
+        BadFlags{"MapFlagInMonteCarlo",
+                 "--mid-ph 3,4",
+                 "--mid-ph applies to --mode identifiability only"},
+        BadFlags{"PhSdInMonteCarlo",
+                 "--ph-sd 0.1",
+                 "--ph-sd applies to --mode identifiability and replay"},
+        BadFlags{"BadRange",
+                 "--mode identifiability --out-ph 7:3:1",
+                 "needs STEP > 0 and LAST >= FIRST"},
+        BadFlags{
+            "PhOutside", "--mode identifiability --mid-ph 15", "--mid-ph: pH 15 is outside 0-14"},
         BadFlags{"ReplayWithoutRun", "--mode replay", "--mode replay needs --run FILE"},
-        BadFlags{"ReplayMissingFile", "--mode replay --run nothere.csv", "nothere.csv: cannot open"},
-        BadFlags{"ReplayNotARun", "--mode replay --run notrun.csv", "column 'time_s': missing from the header"},
-        BadFlags{"ReplayWithComposition", "--mode replay --run notrun.csv --weak-acid 0.1",
+        BadFlags{
+            "ReplayMissingFile", "--mode replay --run nothere.csv", "nothere.csv: cannot open"},
+        BadFlags{"ReplayNotARun",
+                 "--mode replay --run notrun.csv",
+                 "column 'time_s': missing from the header"},
+        BadFlags{"ReplayWithComposition",
+                 "--mode replay --run notrun.csv --weak-acid 0.1",
                  "--weak-acid applies to --mode monte-carlo and identifiability only"},
         BadFlags{"RunInMonteCarlo", "--run notrun.csv", "--run applies to --mode replay only"}),
     [](const auto& info) { return info.param.name; });

@@ -1,6 +1,7 @@
 // Batch fits (EstimateObservations) and fits with a parameter held (FitWithHeldParameter):
 // the same fit as Estimate on the controller's three readings, exact recovery from readings
 // at several temperatures, and the profile's anchor at the full fit.
+
 #include <cmath>
 #include <vector>
 

@@ -5,6 +5,7 @@
 #include "estimation/estimator_study.hpp"
 
 #include <cmath>
+#include <ostream>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -52,8 +53,8 @@ TEST(Summarize, SdMcseIsSdOverSqrt2nForGaussianSamples) {
   constexpr int kN = 20000;
   constexpr double kRelTol = 0.05;  // m4 from 20000 draws: about 2 % sampling error
   model::Pcg64Random rng(7);
-  ReadingNoise noise({.kind = NoiseKind::kBoxMuller, .readings = ReadingKind::kRaw, .meter_sd = 1.0},
-                     rng);
+  ReadingNoise noise(
+      {.kind = NoiseKind::kBoxMuller, .readings = ReadingKind::kRaw, .meter_sd = 1.0}, rng);
   std::vector<double> x(kN);
   for (double& v : x) v = noise.Next();
   const SampleStats s = Summarize(x, 0.0);
@@ -73,6 +74,10 @@ struct NoiseCase {
   ReadingKind readings;
   double sd_factor;  // sd of the draws / ReadingSd
 };
+
+void PrintTo(const NoiseCase& c, std::ostream* os) {
+  *os << ToString(c.kind) << "_" << ToString(c.readings);
+}
 
 class Noise : public ::testing::TestWithParam<NoiseCase> {};
 
@@ -101,8 +106,10 @@ INSTANTIATE_TEST_SUITE_P(
                       NoiseCase{NoiseKind::kRhinehart, ReadingKind::kFiltered, 0.99875}),
     [](const auto& info) {
       return ToString(info.param.kind) == "rhinehart"
-                 ? "Rhinehart" + std::string(info.param.readings == ReadingKind::kRaw ? "Raw" : "Filtered")
-                 : "BoxMuller" + std::string(info.param.readings == ReadingKind::kRaw ? "Raw" : "Filtered");
+                 ? "Rhinehart" +
+                       std::string(info.param.readings == ReadingKind::kRaw ? "Raw" : "Filtered")
+                 : "BoxMuller" +
+                       std::string(info.param.readings == ReadingKind::kRaw ? "Raw" : "Filtered");
     });
 
 TEST(ReadingSd, IsTheFilteredSdOfTheDocs) {
@@ -151,10 +158,12 @@ TEST(SetPointAt, GradientMatchesCentralDifferences) {
   const StudyFitOptions o;
   const SetPoint s = SetPointAt(a, d, o);
   const double ha = 1e-6 * a.af, hd = 1e-6 * a.dgf;
-  const double ga = (SetPointAt({a.af + ha, a.dgf}, d, o).bf_lpm -
-                     SetPointAt({a.af - ha, a.dgf}, d, o).bf_lpm) / (2.0 * ha);
-  const double gd = (SetPointAt({a.af, a.dgf + hd}, d, o).bf_lpm -
-                     SetPointAt({a.af, a.dgf - hd}, d, o).bf_lpm) / (2.0 * hd);
+  const double ga =
+      (SetPointAt({a.af + ha, a.dgf}, d, o).bf_lpm - SetPointAt({a.af - ha, a.dgf}, d, o).bf_lpm) /
+      (2.0 * ha);
+  const double gd =
+      (SetPointAt({a.af, a.dgf + hd}, d, o).bf_lpm - SetPointAt({a.af, a.dgf - hd}, d, o).bf_lpm) /
+      (2.0 * hd);
   EXPECT_NEAR(s.gradient(0), ga, kRelTol * std::abs(ga));
   EXPECT_NEAR(s.gradient(1), gd, kRelTol * std::abs(gd));
 }

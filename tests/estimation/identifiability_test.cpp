@@ -83,9 +83,9 @@ TEST(IdentifiabilityMap, SolvesTheOperatingPointAndSkipsUnreachableCells) {
   const std::vector<IdentifiabilityCell> cells = IdentifiabilityMap(o);
   ASSERT_EQ(cells.size(), 6u);
   // Order: effluent position, then midpoint.
-  const IdentifiabilityCell& plateau = cells[0];   // mid 2.5, out 3
-  const IdentifiabilityCell& thesis = cells[4];    // mid 4, out 7
-  const IdentifiabilityCell& above = cells[2];     // mid 8 > out 3
+  const IdentifiabilityCell& plateau = cells[0];  // mid 2.5, out 3
+  const IdentifiabilityCell& thesis = cells[4];   // mid 4, out 7
+  const IdentifiabilityCell& above = cells[2];    // mid 8 > out 3
   EXPECT_FALSE(above.reachable);
   ASSERT_TRUE(thesis.reachable);
   EXPECT_NEAR(thesis.readings.ph[1], 4.0, kPhTol);
