@@ -19,5 +19,7 @@ void AddPlotCommand(CLI::App& app, CommandAction& action);
 void AddReplayCommand(CLI::App& app, CommandAction& action);
 void AddBatchCommand(CLI::App& app, CommandAction& action);
 void AddReportCommand(CLI::App& app, CommandAction& action);
+void AddEstimateCommand(CLI::App& app, CommandAction& action);
+void AddEstimatorStudyCommand(CLI::App& app, CommandAction& action);
 
 }  // namespace pmbc::app

@@ -24,6 +24,8 @@ int main(int argc, char** argv) {
   AddReplayCommand(app, action);
   AddBatchCommand(app, action);
   AddReportCommand(app, action);
+  AddEstimateCommand(app, action);
+  AddEstimatorStudyCommand(app, action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
