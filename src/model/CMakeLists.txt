@@ -3,9 +3,11 @@ add_library(pmbc_model
   equilibrium_thesis.cpp
   exact_engine.cpp
   exact_mixer.cpp
+  ida_options.cpp
   influent.cpp
   mass_balance.cpp
   mixer.cpp
+  mixer_dae.cpp
   plant_engine.cpp
   random.cpp
   replay.cpp
@@ -14,4 +16,5 @@ add_library(pmbc_model
   water.cpp
 )
 target_include_directories(pmbc_model PUBLIC ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(pmbc_model PUBLIC Eigen3::Eigen)
+target_link_libraries(pmbc_model PUBLIC Eigen3::Eigen SUNDIALS::ida SUNDIALS::nvecserial
+                                         SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense)

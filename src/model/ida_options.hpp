@@ -1,0 +1,100 @@
+// Settings of the `ida` engine: the plant as one DAE integrated by SUNDIALS IDA
+// (ida_engine.hpp). No SUNDIALS types here, so that EngineOptions can carry them.
+// The defaults and the ablations are measured in docs/engines.md (section 5).
+#pragma once
+
+#include <limits>
+#include <optional>
+#include <string>
+
+namespace pmbc::model {
+
+//! The algebraic unknowns of each measured point. [docs/engines.md, IDA Eqs 2-4]
+enum class IdaFormulation {
+  //! pH alone, with x and delta eliminated; the residual is ln(cations) - ln(anions) of the
+  //! charge balance, dimensionless and nearly linear in pH away from equivalence [IDA Eq. 3].
+  kPhLogRatio,
+  //! pH alone; the residual is the charge balance F(h) of equilibrium.hpp [mol/L] [IDA Eq. 2].
+  kPhChargeBalance,
+  //! (x, delta) as the thesis writes them, f1 and f2 [W89 Eqs 3.4.1-3.4.3]; an ablation: its
+  //! Newton may reach [H+] = alpha + x + delta <= 0 (the residual then reports +1) [IDA Eq. 4].
+  kXDelta,
+};
+
+//! Where the equilibrium is solved.
+enum class IdaAlgebra {
+  kInDae,       //!< the pH of each point is an algebraic component of the DAE (the engine)
+  kAfterwards,  //!< ablation: IDA integrates the balances only (an ODE); SolveSpeciation afterwards
+};
+
+//! How every restart (each sample: the inputs and dG jump) is made consistent.
+enum class IdaRestart {
+  //! IDAReInit, then IDACalcIC(IDA_YA_YDP_INIT) from the previous pH; the algebraic slopes
+  //! y'_a are left as IDACalcIC leaves them (unchanged from the previous stop time).
+  kCalcIc,
+  //! As kCalcIc, then y'_a from the differentiated constraint (dr/dy_d y'_d + dr/dp p' = 0)
+  //! and IDAReInit with the completed (y, y') [IDA Eq. 6].
+  kCalcIcSlope,
+  //! No IDACalcIC: each point's pH by the robust scalar SolveSpeciation, warm-started from
+  //! the previous pH, y'_d = f(y_d), y'_a as kCalcIcSlope; then IDAReInit. The default
+  //! (the fastest, and bracketed: it cannot miss the root).
+  kScalar,
+};
+
+//! The first step IDA tries after a restart.
+enum class IdaInitialStep {
+  kLast,  //!< the step IDA would have taken next at the previous stop time (IDAGetCurrentStep)
+  kIda,   //!< IDA's own estimate (0.001 of the interval, reduced so ||h y'|| <= 0.5)
+  //! From the second derivative at the restart, so that BDF1's local error (h^2/2) y'' is
+  //! within the tolerances: h0 = initial_step_safety sqrt(2 / ||y''||) [IDA Eq. 7]. The default.
+  kCurvature,
+};
+
+//! Settings of the ida engine. Tolerances: IDA's weights are 1 / (rtol |y_i| + atol_i).
+struct IdaOptions {
+  double rtol = 1e-7;                 //!< relative tolerance of every component [-]
+  double atol_concentration = 1e-12;  //!< absolute tolerance of the invariants (and x, delta) [mol/L]
+  double atol_temperature = 1e-6;     //!< absolute tolerance of the temperatures [K]
+  double atol_ph = 1e-8;              //!< absolute tolerance of the pH components [pH]
+  int max_order = 5;                  //!< BDF order cap, 1..5 (IDASetMaxOrd) [-]
+  //! Step cap (IDASetMaxStep) [s]; infinity: none but the sample (the stop time bounds it).
+  double max_step_s = std::numeric_limits<double>::infinity();
+  long max_steps = 500;               //!< steps per sample before IDA_TOO_MUCH_WORK (IDASetMaxNumSteps) [-]
+  //! The pH components in IDA's local error test (false: IDASetSuppressAlg, steps are chosen
+  //! by the balances alone and pH is only solved by the corrector).
+  bool ph_in_error_test = true;
+  //! IDA's safety factor on the Newton convergence test (IDASetNonlinConvCoef): the corrector
+  //! stops when its estimated error is below this in the error norm [-] (IDA's default 0.33).
+  double nonlinear_convergence_coefficient = 0.33;
+  IdaFormulation formulation = IdaFormulation::kPhLogRatio;
+  IdaAlgebra algebra = IdaAlgebra::kInDae;
+  IdaRestart restart = IdaRestart::kScalar;
+  IdaInitialStep initial_step = IdaInitialStep::kCurvature;
+  double initial_step_safety = 0.5;  //!< kCurvature: the factor on sqrt(2 / ||y''||) [-]
+  //! The algebraic guess of the very first restart [pH]; none: the scalar solve of the initial
+  //! state (every later restart starts from the previous pH). For tests of IDACalcIC.
+  std::optional<double> initial_ph_guess;
+  //! Test hook of the failure path: from this plant time on [s] the residual reports an
+  //! unrecoverable error (-1), so IDA fails there. Infinity: never.
+  double fail_at_s = std::numeric_limits<double>::infinity();
+
+  bool operator==(const IdaOptions&) const = default;
+};
+
+//! nullopt when `o` is valid, else what is wrong (with the value and its unit).
+std::optional<std::string> Validate(const IdaOptions& o);
+
+//! "ph-log-ratio", "ph-charge-balance", "x-delta"; throws std::invalid_argument naming them.
+IdaFormulation ParseIdaFormulation(const std::string& name);
+std::string ToString(IdaFormulation f);
+//! "dae", "afterwards"
+IdaAlgebra ParseIdaAlgebra(const std::string& name);
+std::string ToString(IdaAlgebra a);
+//! "calc-ic", "calc-ic-slope", "scalar"
+IdaRestart ParseIdaRestart(const std::string& name);
+std::string ToString(IdaRestart r);
+//! "last", "ida", "curvature"
+IdaInitialStep ParseIdaInitialStep(const std::string& name);
+std::string ToString(IdaInitialStep s);
+
+}  // namespace pmbc::model
