@@ -94,7 +94,7 @@ void AddReplayCommand(CLI::App& app, CommandAction& action) {
       } catch (const std::invalid_argument& e) {
         throw InputError(std::string("--engine: ") + e.what());
       }
-      const model::EngineOptions options{.euler_substeps = cfg->substeps};
+      model::EngineOptions options = model::EulerSubsteps(cfg->substeps);
       if (auto err = model::Validate(kind, options)) throw InputError("--substeps: " + *err);
       const RecordedInputs rec = ParseInputsCsv(ReadWholeFile(cfg->inputs_path), cfg->inputs_path);
       const model::ReplayResult r =

@@ -203,7 +203,7 @@ void Convergence(const Recording& rec) {
   for (int n : {1, 10, 100, 1000}) {
     const model::ReplayResult euler = model::Replay(rec.inputs, model::EngineKind::kThesis, p,
                                                     model::ListingInitialState(),
-                                                    model::EngineOptions{.euler_substeps = n});
+                                                    model::EulerSubsteps(n));
     double worst = 0.0, worst_t = 0.0;
     std::vector<double> dph;
     for (std::size_t i = 0; i < exact.passes.size(); ++i) {

@@ -35,7 +35,7 @@ void ReplayThrough(benchmark::State& state, model::EngineKind kind, int substeps
   const std::vector<model::MixerInputs>& inputs = StepInputs();
   model::PlantParams p;
   p.blender = blender;
-  const model::EngineOptions options{.euler_substeps = substeps};
+  const model::EngineOptions options = model::EulerSubsteps(substeps);
   model::EngineStats stats;
   for (auto _ : state) {
     const model::ReplayResult r = model::Replay(inputs, kind, p, model::ListingInitialState(), options);

@@ -1,5 +1,6 @@
 #include "control/closed_loop.hpp"
 
+#include <chrono>
 #include <cmath>
 #include <memory>
 #include <sstream>
@@ -21,6 +22,7 @@ std::optional<std::string> Validate(const ClosedLoopOptions& o) {
   if (!(o.plant.mixer_volume_l > 0.0)) return "plant mixer volume must be > 0 L";
   if (!(o.plant.base_concentration > 0.0)) return "plant base concentration must be > 0 mol/L";
   if (!(o.initial_base_flow_lpm >= 0.0)) return "initial base flow must be >= 0 L/min";
+  if (auto err = model::Validate(o.engine, o.engine_options)) return *err;
   if (o.controller_kind == ControllerKind::kPi) return Validate(o.pi);
   return Validate(o.controller);
 }
@@ -38,7 +40,8 @@ ClosedLoopSummary RunClosedLoop(const ClosedLoopOptions& o,
       o.controller_kind == ControllerKind::kPi ? o.pi.setpoint_ph : o.controller.setpoint_ph;
 
   model::InfluentDrifts drifts;
-  const std::unique_ptr<model::PlantEngine> engine = model::MakeEngine(o.engine, o.plant);
+  const std::unique_ptr<model::PlantEngine> engine =
+      model::MakeEngine(o.engine, o.plant, model::ListingInitialState(), o.engine_options);
   model::InstrumentState instruments;
   ClosedLoopSummary sum;
   std::unique_ptr<Controller> controller;
@@ -77,7 +80,20 @@ ClosedLoopSummary RunClosedLoop(const ClosedLoopOptions& o,
     in.influent = model::InfluentAt(o.influent, time, drifts);
     sum.influent_clips += in.influent.clipped;
 
-    const model::PointValues pv = engine->Step(in);
+    model::PointValues pv;
+    const auto plant_start = std::chrono::steady_clock::now();
+    try {
+      pv = engine->Step(in);
+    } catch (const model::EngineFailure& e) {
+      sum.passes = i;
+      sum.adaptpar_calls = controller->counters().adaptpar_calls;
+      sum.adaptpar_not_converged = controller->counters().adaptpar_not_converged;
+      sum.base_used_mol = sum.base_used_l * o.plant.base_concentration;
+      sum.engine = engine->stats();
+      throw ClosedLoopFailure(e, sum);
+    }
+    sum.plant_time_s +=
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - plant_start).count();
     const model::Readings r =
         model::Measure(in.influent.flow_lpm, bfc, pv.ph, instruments, rng, o.instruments);
     // Filter the process variable readings

@@ -6,6 +6,7 @@
 
 #include <array>
 #include <functional>
+#include <utility>
 
 #include "control/controller.hpp"
 #include "control/pi.hpp"
@@ -25,6 +26,7 @@ namespace pmbc::control {
 struct ClosedLoopOptions {
   model::InfluentSchedule influent = model::StepSchedule();
   model::EngineKind engine = model::EngineKind::kThesis;
+  model::EngineOptions engine_options;  //!< the engine's own settings (e.g. IDA's tolerances)
   model::PlantParams plant;
   model::DisturbanceOptions disturbances;
   model::InstrumentOptions instruments;
@@ -91,6 +93,8 @@ struct ClosedLoopSummary {
   int samples_temperature_outside_fit = 0;  //!< passes with any T outside 273-333 K
   int influent_clips = 0;             //!< concentrations clipped at zero (count)
   model::EngineStats engine;
+  //! Wall-clock time spent in the plant engine's Step, all passes [s] (not reproducible).
+  double plant_time_s = 0.0;
   //! The PI baseline's identified model and tuning (controller_kind = kPi only).
   std::optional<Fopdt> pi_model;
   std::optional<PiOptions> pi_tuning;
@@ -99,8 +103,21 @@ struct ClosedLoopSummary {
 //! Called after every pass with its record.
 using PassObserver = std::function<void(const PassRecord&)>;
 
+//! The plant engine failed during a closed loop: the summary of the passes before the failing
+//! one (summary().passes of them; the observer has seen each), and why.
+class ClosedLoopFailure : public model::EngineFailure {
+ public:
+  ClosedLoopFailure(const model::EngineFailure& failure, ClosedLoopSummary partial)
+      : model::EngineFailure(failure.info()), summary_(std::move(partial)) {}
+  const ClosedLoopSummary& summary() const { return summary_; }
+
+ private:
+  ClosedLoopSummary summary_;
+};
+
 //! Runs the closed loop with the options' engine, drawing from `rng` (11 draws per pass).
-//! Throws std::invalid_argument when the options are invalid.
+//! Throws std::invalid_argument when the options are invalid, ClosedLoopFailure when the
+//! plant engine fails.
 ClosedLoopSummary RunClosedLoop(const ClosedLoopOptions& options,
                                 model::RandomStream& rng,
                                 const PassObserver& observer = {});

@@ -3,6 +3,7 @@ add_library(pmbc_model
   equilibrium_thesis.cpp
   exact_engine.cpp
   exact_mixer.cpp
+  ida_engine.cpp
   ida_options.cpp
   influent.cpp
   mass_balance.cpp

@@ -6,8 +6,10 @@
 #include <limits>
 #include <memory>
 #include <optional>
+#include <stdexcept>
 #include <string>
 
+#include "model/ida_options.hpp"
 #include "model/mixer.hpp"
 
 namespace pmbc::model {
@@ -29,6 +31,44 @@ struct EngineStats {
   long long negative_restarts = 0;   //!< [H+] < 0 restarts [-]
   long long not_converged = 0;       //!< solves that hit their iteration cap [-]
   long long speciation_iterations = 0;  //!< robust SolveSpeciation iterations, all points [-]
+  // The ida engine's counters (0 for the others), summed over every restart [-]:
+  long long ida_steps = 0;                    //!< IDAGetNumSteps
+  long long ida_residual_evals = 0;           //!< every residual call (IDASolve and IDACalcIC)
+  long long ida_jacobian_evals = 0;           //!< every analytic Jacobian call
+  long long ida_nonlinear_iterations = 0;     //!< IDAGetNumNonlinSolvIters
+  long long ida_nonlinear_conv_failures = 0;  //!< IDAGetNumNonlinSolvConvFails
+  long long ida_error_test_failures = 0;      //!< IDAGetNumErrTestFails
+  long long ida_restarts = 0;                 //!< IDAReInit calls (one or two per sample)
+  long long ida_calc_ic_calls = 0;            //!< IDACalcIC calls
+  //! Negative concentrations (IDA's rounding-sized undershoots) set to 0 before a scalar solve
+  long long ida_clamped_concentrations = 0;
+};
+
+//! What an engine that failed numerically reports: where, why and its state there.
+struct EngineFailureInfo {
+  std::string engine;       //!< the engine's name
+  long long sample = 0;     //!< index of the sample that failed (0 = the first) [-]
+  double time_s = 0.0;      //!< plant time the integrator had reached [s]
+  int flag = 0;             //!< the integrator's return flag (IDA: < 0) [-]
+  std::string flag_name;    //!< e.g. "IDA_CONV_FAIL"
+  std::string call;         //!< the call that failed, e.g. "IDASolve"
+  std::string message;      //!< the integrator's own message, when it gave one
+  PlantState state;         //!< the vessels at time_s
+  //! pH of the influent, midpoint, effluent and blender at time_s (NaN: none) [-]
+  std::array<double, 4> ph{std::numeric_limits<double>::quiet_NaN(),
+                           std::numeric_limits<double>::quiet_NaN(),
+                           std::numeric_limits<double>::quiet_NaN(),
+                           std::numeric_limits<double>::quiet_NaN()};
+};
+
+//! An engine's integration failed; the samples before `info().sample` completed.
+class EngineFailure : public std::runtime_error {
+ public:
+  explicit EngineFailure(EngineFailureInfo info);
+  const EngineFailureInfo& info() const { return info_; }
+
+ private:
+  EngineFailureInfo info_;
 };
 
 //! An engine advances the mixers over one sample with the inputs held constant and returns
@@ -38,7 +78,8 @@ class PlantEngine {
  public:
   virtual ~PlantEngine() = default;
   //! Advance one sample dt with inputs `in` held constant; pH at the end of the sample with
-  //! this sample's dG and each vessel's temperature.
+  //! this sample's dG and each vessel's temperature. Throws EngineFailure when the
+  //! integration fails (the state is then that of the last completed sample).
   virtual PointValues Step(const MixerInputs& in) = 0;
   virtual const PlantState& state() const = 0;
   virtual const EngineStats& stats() const = 0;
@@ -49,9 +90,10 @@ class PlantEngine {
 enum class EngineKind {
   kThesis,  //!< explicit Euler at dt + the thesis Newton (PMBC.BAS DataGen)
   kExact,   //!< the exact exponential solution + the robust speciation (the reference)
+  kIda,     //!< the plant as one DAE in SUNDIALS IDA (ida_engine.hpp)
 };
 
-//! "thesis" or "exact"; throws std::invalid_argument naming the choices.
+//! "thesis", "exact" or "ida"; throws std::invalid_argument naming the choices.
 EngineKind ParseEngineKind(const std::string& name);
 std::string ToString(EngineKind kind);
 
@@ -60,7 +102,16 @@ struct EngineOptions {
   //! kThesis only: explicit Euler substeps per sample (step dt / n). 1 is the listing's
   //! DataGen, bit for bit; more are for convergence studies and benchmarks [-].
   int euler_substeps = 1;
+  //! kIda only: tolerances, orders, formulation and restarts (ida_options.hpp).
+  IdaOptions ida;
 };
+
+//! Options of the thesis engine with `n` Euler substeps (the others at their defaults).
+inline EngineOptions EulerSubsteps(int n) {
+  EngineOptions o;
+  o.euler_substeps = n;
+  return o;
+}
 
 //! nullopt when `o` is valid for `kind`, else what is wrong.
 std::optional<std::string> Validate(EngineKind kind, const EngineOptions& o);

@@ -9,7 +9,12 @@ ReplayResult Replay(std::span<const MixerInputs> inputs, PlantEngine& engine) {
   r.passes.reserve(inputs.size());
   for (const MixerInputs& in : inputs) {
     ReplayPass pass;
-    pass.values = engine.Step(in);
+    try {
+      pass.values = engine.Step(in);
+    } catch (const EngineFailure& e) {
+      r.stats = engine.stats();
+      throw ReplayFailure(e, std::move(r));
+    }
     pass.state = engine.state();
     r.passes.push_back(pass);
   }

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <span>
+#include <utility>
 #include <vector>
 
 #include "model/mixer.hpp"
@@ -23,7 +24,20 @@ struct ReplayResult {
   EngineStats stats;
 };
 
+//! The engine failed during a replay: the passes before the failing sample, and why.
+class ReplayFailure : public EngineFailure {
+ public:
+  ReplayFailure(const EngineFailure& failure, ReplayResult partial)
+      : EngineFailure(failure.info()), partial_(std::move(partial)) {}
+  //! The completed passes (partial().passes.size() == info().sample) and the counters.
+  const ReplayResult& partial() const { return partial_; }
+
+ private:
+  ReplayResult partial_;
+};
+
 //! Steps `engine` once per element of `inputs` (each held constant over one sample).
+//! Throws ReplayFailure when the engine fails.
 ReplayResult Replay(std::span<const MixerInputs> inputs, PlantEngine& engine);
 
 //! As above with a new engine of `kind` for the plant `params`, from `initial`.

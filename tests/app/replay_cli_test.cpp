@@ -237,7 +237,7 @@ TEST_F(ReplayCli, BadFlagsAndPathsExitTwoAndWriteNothing) {
   Write("in.csv", std::string(kHeader) + kRow0);
   const std::map<std::string, std::string> cases = {
       {"replay " + Path("nope.csv") + " --out " + Path("st.csv"), "cannot read"},
-      {"replay " + Path("in.csv") + " --engine ida --out " + Path("st.csv"), "--engine"},
+      {"replay " + Path("in.csv") + " --engine idas --out " + Path("st.csv"), "--engine"},
       {"replay " + Path("in.csv") + " --engine exact --substeps 10 --out " + Path("st.csv"),
        "--substeps"},
       {"replay " + Path("in.csv") + " --engine thesis --substeps 0 --out " + Path("st.csv"),

@@ -399,7 +399,7 @@ TEST(ThesisEngine, EulerSubstepsConvergeToTheExactEngineAtFirstOrder) {
   const std::array<int, 3> substeps = {10, 100, 1000};
   for (std::size_t k = 0; k < substeps.size(); ++k) {
     const ReplayResult euler = Replay(inputs, EngineKind::kThesis, p, ListingInitialState(),
-                                      EngineOptions{.euler_substeps = substeps[k]});
+                                      EulerSubsteps(substeps[k]));
     err[k] = MaxInvariantError(euler, exact);
   }
   for (std::size_t k = 0; k + 1 < err.size(); ++k) {
@@ -453,9 +453,9 @@ TEST(PlantEngine, ParsesAndMakesTheExactEngine) {
   EXPECT_EQ(ParseEngineKind("exact"), EngineKind::kExact);
   EXPECT_EQ(ToString(EngineKind::kExact), "exact");
   EXPECT_EQ(MakeEngine(EngineKind::kExact, PlantParams{})->name(), "exact");
-  EXPECT_THROW(ParseEngineKind("ida"), std::invalid_argument);
+  EXPECT_THROW(ParseEngineKind("idas"), std::invalid_argument);
   EXPECT_THROW(MakeEngine(EngineKind::kExact, PlantParams{}, ListingInitialState(),
-                          EngineOptions{.euler_substeps = 10}),
+                          EulerSubsteps(10)),
                std::invalid_argument);
 }
 

@@ -1,0 +1,89 @@
+// The `ida` engine: the plant (both mixers and the optional blender) as one index-1 DAE,
+// integrated by SUNDIALS IDA over each sample with the inputs held constant (mixer_dae.hpp).
+// Differential unknowns: the reaction invariants and temperature of each vessel; algebraic:
+// the pH of each measured point, the influent's included. The pH the engine reports is
+// IDA's algebraic component at the sample's stop time.
+//
+// Every sample is a restart [SPEC 1.2]: the inputs and dG jump there, so the algebraic
+// part is inconsistent too, not only y'. Each Step re-initialises IDA (IDAReInit) and makes
+// (y, y') consistent as IdaOptions::restart says, then integrates to the stop time t + dt,
+// starting from the step IDA would have taken next. IDA's counters are summed across the
+// restarts. docs/engines.md (section 5) gives the formulation, the restart and the figures.
+#pragma once
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "model/ida_options.hpp"
+#include "model/mixer.hpp"
+#include "model/mixer_dae.hpp"
+#include "model/plant_engine.hpp"
+#include "model/sundials_raii.hpp"
+
+namespace pmbc::model {
+
+class IdaEngine final : public PlantEngine {
+ public:
+  //! Throws std::invalid_argument on invalid options or plant parameters, IdaError when a
+  //! SUNDIALS set-up call fails.
+  explicit IdaEngine(const PlantParams& params,
+                     const PlantState& initial = ListingInitialState(),
+                     const IdaOptions& options = {});
+  ~IdaEngine() override = default;
+  // IDA keeps a pointer to this object (its user data): neither copy nor move.
+  IdaEngine(const IdaEngine&) = delete;
+  IdaEngine& operator=(const IdaEngine&) = delete;
+
+  //! One sample: restart, integrate to the stop time dt, report the algebraic pH there.
+  //! Throws EngineFailure when IDACalcIC or IDASolve fail; the engine is then left at the
+  //! last completed sample.
+  PointValues Step(const MixerInputs& in) override;
+
+  const PlantState& state() const override { return state_; }
+  const EngineStats& stats() const override { return stats_; }
+  std::string name() const override { return "ida"; }
+  const IdaOptions& options() const { return options_; }
+  const MixerDae& dae() const { return dae_; }
+
+ private:
+  static int ResidualCallback(sunrealtype t, N_Vector y, N_Vector yp, N_Vector r,
+                              void* self) noexcept;
+  static int JacobianCallback(sunrealtype t, sunrealtype cj, N_Vector y, N_Vector yp,
+                              N_Vector r, SUNMatrix jac, void* self, N_Vector tmp1,
+                              N_Vector tmp2, N_Vector tmp3) noexcept;
+  static void ErrorHandler(int error_code, const char* module, const char* function, char* msg,
+                           void* self) noexcept;
+
+  // The first sample's algebraic start: the option's guess or the scalar solve.
+  void InitialiseAlgebraic();
+  // Each point's pH by the robust scalar solve, warm-started from y (restart kScalar).
+  void SolveAlgebraicScalar();
+  void Restart();
+  void ReInit();
+  // The kCurvature first step at the consistent (y, y') [s]; 0 (IDA's own) when unavailable.
+  double CurvatureStep();
+  // Adds IDA's counters since the last IDAReInit to stats_.
+  void Harvest();
+  [[noreturn]] void Fail(const char* call, int flag, double t_local);
+  double SolvePoint(std::size_t point);
+
+  PlantParams params_;
+  IdaOptions options_;
+  MixerDae dae_;
+  PlantState state_;
+  EngineStats stats_;
+  long long sample_ = 0;
+  double next_step_s_ = 0.0;        // IDA's next step at the last stop time; 0: none yet
+  std::array<double, 4> ph_guess_;  // kAfterwards: each point's previous pH
+  std::vector<double> saved_y_, saved_yp_, work_;
+  std::string last_message_;  // IDA's last error message
+
+  sundials::Context ctx_;  // first: destroyed last
+  NVectorPtr y_, yp_, id_, atol_;
+  SunMatrixPtr a_;
+  SunLinSolPtr ls_;
+  IdaMemPtr mem_;
+};
+
+}  // namespace pmbc::model
