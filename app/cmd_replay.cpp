@@ -1,17 +1,23 @@
 // `pmbc replay`: recorded mixer inputs (`pmbc run --record-inputs`) through any engine,
 // open loop, plant only; writes the pH and the states at every pass. [docs/cli.md]
+#include <chrono>
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <string>
+
+#include <nlohmann/json.hpp>
 
 #include "atomic_file.hpp"
 #include "cli_error.hpp"
 #include "commands.hpp"
 #include "inputs_csv.hpp"
 #include "model/replay.hpp"
+#include "run_config.hpp"
+#include "scenario.hpp"
 
 namespace pmbc::app {
 namespace {
@@ -21,6 +27,9 @@ struct ReplayConfig {
   std::string engine = "thesis";
   int substeps = 1;
   std::string out_path;
+  std::string summary_path;
+  bool timing = false;
+  FlagValues ida;  //!< the ida engine's flags (keys of [ida])
 };
 
 std::string ReadWholeFile(const std::string& path) {
@@ -80,12 +89,17 @@ void AddReplayCommand(CLI::App& app, CommandAction& action) {
       "pass. The plant's parameters come from the file's plant columns (docs/cli.md).");
   sub->add_option("inputs", cfg->inputs_path, "inputs CSV written by pmbc run --record-inputs")
       ->required();
-  sub->add_option("--engine", cfg->engine, "plant engine: thesis or exact")->capture_default_str();
+  sub->add_option("--engine", cfg->engine, "plant engine: thesis, exact or ida")->capture_default_str();
   sub->add_option("--substeps", cfg->substeps,
                   "thesis engine only: explicit Euler substeps per 0.2 s sample (dt / n)")
       ->capture_default_str();
   sub->add_option("--out", cfg->out_path, "states CSV, one row per pass (columns: docs/cli.md)")
       ->required();
+  sub->add_option("--summary", cfg->summary_path,
+                  "JSON summary: status, engine counters, the ida settings (docs/cli.md)");
+  sub->add_flag("--timing", cfg->timing,
+                "add the replay's wall-clock time to the summary (not reproducible)");
+  AddFlagOptions(*sub, IdaFlags(), cfg->ida);
   sub->callback([cfg, &action] {
     action = [cfg] {
       model::EngineKind kind{};
@@ -95,16 +109,66 @@ void AddReplayCommand(CLI::App& app, CommandAction& action) {
         throw InputError(std::string("--engine: ") + e.what());
       }
       model::EngineOptions options = model::EulerSubsteps(cfg->substeps);
-      if (auto err = model::Validate(kind, options)) throw InputError("--substeps: " + *err);
+      {
+        // The [ida] keys, with the scenario file's checks and messages.
+        Scenario flags = BuiltinScenario("step");
+        ApplyFlags(flags, IdaFlags(), cfg->ida);
+        options.ida = flags.options.engine_options.ida;
+      }
+      if (auto err = model::Validate(kind, options)) {
+        throw InputError((err->rfind("Euler substeps", 0) == 0 ? "--substeps: " : "") + *err);
+      }
       const RecordedInputs rec = ParseInputsCsv(ReadWholeFile(cfg->inputs_path), cfg->inputs_path);
-      const model::ReplayResult r =
-          model::Replay(rec.inputs, kind, rec.plant, model::ListingInitialState(), options);
+      model::ReplayResult r;
+      std::optional<model::EngineFailureInfo> failure;
+      std::string failure_text;
+      const auto start = std::chrono::steady_clock::now();
+      try {
+        r = model::Replay(rec.inputs, kind, rec.plant, model::ListingInitialState(), options);
+      } catch (const model::ReplayFailure& e) {
+        r = e.partial();  // the passes before the failing sample
+        failure = e.info();
+        failure_text = e.what();
+      }
+      const double wall_s =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       const std::string csv = StatesCsv(rec, r);
+      nlohmann::ordered_json j;
+      if (!cfg->summary_path.empty()) {
+        j["pmbc_version"] = PMBC_VERSION;
+        j["status"] = failure ? "failed" : "ok";
+        if (failure) j["failure"] = FailureJson(*failure, rec.plant.blender);
+        j["engine"] = cfg->engine;
+        j["inputs"] = cfg->inputs_path;
+        j["passes"] = r.passes.size();
+        if (kind == model::EngineKind::kThesis) j["euler_substeps"] = cfg->substeps;
+        j["engine_counters"] = EngineCountersJson(r.stats, kind);
+        if (kind == model::EngineKind::kIda) {
+          Scenario flags = BuiltinScenario("step");
+          flags.options.engine_options.ida = options.ida;
+          j["ida"] = ScenarioSettings(flags)["ida"];
+        }
+        if (cfg->timing) j["plant_time_s"] = wall_s;
+      }
       WriteFileAtomically(cfg->out_path, [&csv](std::ostream& os) { os << csv; });
+      if (!cfg->summary_path.empty()) {
+        const std::string text = j.dump(2) + "\n";
+        WriteFileAtomically(cfg->summary_path, [&text](std::ostream& os) { os << text; });
+      }
+      if (failure) {
+        std::cerr << "pmbc: failed: " << failure_text << "; wrote the " << r.passes.size()
+                  << " passes before it\n";
+        return kExitFailed;
+      }
       std::cout << "pmbc replay: " << r.passes.size() << " passes through engine " << cfg->engine;
       if (cfg->substeps != 1) std::cout << " (" << cfg->substeps << " Euler substeps)";
       std::cout << ", " << r.stats.newton_iterations + r.stats.speciation_iterations
-                << " speciation iterations, " << r.stats.not_converged << " not converged\n";
+                << " speciation iterations, " << r.stats.not_converged << " not converged";
+      if (kind == model::EngineKind::kIda) {
+        std::cout << ", " << r.stats.ida_steps << " IDA steps, " << r.stats.ida_error_test_failures
+                  << " error-test failures";
+      }
+      std::cout << "\n";
       return kExitOk;
     };
   });

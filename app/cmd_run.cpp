@@ -3,6 +3,7 @@
 #include <cmath>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -120,12 +121,25 @@ void AddRunCommand(CLI::App& app, CommandAction& action) {
           if (!cfg->inputs_path.empty()) inputs += InputsCsvRow(r, plant);
         };
       }
-      const control::ClosedLoopSummary s = control::RunClosedLoop(setup.options(), *rng, observer);
+      control::ClosedLoopSummary s;
+      std::optional<model::EngineFailureInfo> failure;
+      std::string failure_text;
+      try {
+        s = control::RunClosedLoop(setup.options(), *rng, observer);
+      } catch (const control::ClosedLoopFailure& e) {
+        // The rows of the completed passes are in csv and inputs: write them, and say why.
+        s = e.summary();
+        failure = e.info();
+        failure_text = e.what();
+      }
       const double wall_s =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
-      nlohmann::ordered_json j = SummaryJson(*cfg, setup, s);
-      if (cfg->timing) j["wall_time_s"] = wall_s;
+      nlohmann::ordered_json j = SummaryJson(*cfg, setup, s, failure ? &*failure : nullptr);
+      if (cfg->timing) {
+        j["wall_time_s"] = wall_s;
+        j["plant_time_s"] = s.plant_time_s;
+      }
       if (!cfg->csv_path.empty()) {
         WriteFileAtomically(cfg->csv_path, [&csv](std::ostream& os) { os << csv; });
       }
@@ -137,6 +151,11 @@ void AddRunCommand(CLI::App& app, CommandAction& action) {
         WriteFileAtomically(cfg->summary_path, [&text](std::ostream& os) { os << text; });
       }
       const Scenario& sc = setup.scenario;
+      if (failure) {
+        std::cerr << "pmbc: failed: " << failure_text << "; wrote the " << s.passes
+                  << " passes before it\n";
+        return kExitFailed;
+      }
       std::cout << "pmbc run: scenario " << sc.name << ", engine " << model::ToString(sc.options.engine)
                 << ", controller " << control::ToString(sc.options.controller_kind) << ", seed "
                 << sc.seed << " (" << model::ToString(sc.rng) << "): IAE "

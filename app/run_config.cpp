@@ -1,5 +1,7 @@
 #include "run_config.hpp"
 
+#include <cmath>
+
 #include "cli_error.hpp"
 #include "model/influent.hpp"
 #include "model/plant_engine.hpp"
@@ -9,8 +11,9 @@ namespace pmbc::app {
 const std::vector<RunFlag>& RunFlags() {
   static const std::vector<RunFlag> flags = {
       {"--engine", "run.engine",
-       "plant engine: thesis (explicit Euler, the listing) or exact (exact exponential solution\n"
-       "between samples + robust speciation; docs/engines.md)", false},
+       "plant engine: thesis (explicit Euler, the listing), exact (exact exponential solution\n"
+       "between samples + robust speciation) or ida (the plant as one DAE in SUNDIALS IDA;\n"
+       "docs/engines.md)", false},
       {"--seed", "run.seed", "random seed (RANDOMIZE seed for qbasic); thesis: 747 137 274 3117", false},
       {"--rng", "run.rng", "random stream: qbasic (the thesis's RND) or pcg64", false},
       {"--duration", "run.duration_s", "simulated time D [s]: round(D/0.2) - 1 passes (1800)", false},
@@ -35,58 +38,156 @@ const std::vector<RunFlag>& RunFlags() {
       {"--weights", "estimator.weights", "AdaptPar weights of influent,midpoint,effluent (a,b,c)", false},
       {"--blender", "plant.blender", "add the finishing blender of section 6.4 after mixer 2", true},
   };
+  static const std::vector<RunFlag> all = [] {
+    std::vector<RunFlag> v = flags;
+    for (const RunFlag& f : IdaFlags()) v.push_back(f);
+    return v;
+  }();
+  return all;
+}
+
+const std::vector<RunFlag>& IdaFlags() {
+  static const std::vector<RunFlag> flags = {
+      {"--rtol", "ida.rtol", "ida engine: relative tolerance (1e-7)", false},
+      {"--ida-atol-conc", "ida.atol_concentration",
+       "ida engine: absolute tolerance of the concentrations [mol/L] (1e-12)", false},
+      {"--ida-atol-temp", "ida.atol_temperature",
+       "ida engine: absolute tolerance of the temperatures [K] (1e-6)", false},
+      {"--ida-atol-ph", "ida.atol_ph", "ida engine: absolute tolerance of the pH components (1e-8)",
+       false},
+      {"--ida-max-order", "ida.max_order", "ida engine: maximum BDF order, 1-5 (5)", false},
+      {"--ida-max-step", "ida.max_step_s", "ida engine: step cap [s] (inf: the sample)", false},
+      {"--ida-max-steps", "ida.max_steps", "ida engine: steps per sample before failing (500)", false},
+      {"--ida-ph-error-test", "ida.ph_error_test",
+       "ida engine: on (default) or off: the pH in IDA's local error test", false},
+      {"--ida-formulation", "ida.formulation",
+       "ida engine: ph-log-ratio (default), ph-charge-balance or x-delta", false},
+      {"--ida-restart", "ida.restart", "ida engine: scalar (default), calc-ic-slope or calc-ic", false},
+      {"--ida-initial-step", "ida.initial_step",
+       "ida engine: curvature (default), last or ida: the first step after each restart", false},
+      {"--ida-algebra", "ida.algebra",
+       "ida engine: dae (default) or afterwards (ablation: ODE in IDA, pH solved after)", false},
+  };
   return flags;
 }
 
-void AddRunConfigOptions(CLI::App& sub, RunConfig& c) {
-  sub.add_option("--scenario", c.scenario,
-                 "built-in regulatory (6.1), step (6.2), ramp (6.3), or a scenario file FILE.toml")
-      ->capture_default_str();
-  for (const RunFlag& f : RunFlags()) {
+void AddFlagOptions(CLI::App& sub, const std::vector<RunFlag>& flags, FlagValues& v) {
+  for (const RunFlag& f : flags) {
     if (f.is_switch) {
-      sub.add_flag(f.flag, c.switches[f.flag], f.help);
+      sub.add_flag(f.flag, v.switches[f.flag], f.help);
     } else {
       const std::string flag = f.flag;
-      sub.add_option(f.flag, c.values[f.flag], f.help)->each([&c, flag](const std::string&) {
-        c.given.insert(flag);
+      sub.add_option(f.flag, v.values[f.flag], f.help)->each([&v, flag](const std::string&) {
+        v.given.insert(flag);
       });
     }
   }
 }
 
-RunSetup MakeRunSetup(const RunConfig& c) {
-  RunSetup setup;
-  Scenario& sc = setup.scenario;
-  sc = IsBuiltinScenario(c.scenario) ? BuiltinScenario(c.scenario) : LoadScenarioFile(c.scenario);
-  for (const RunFlag& f : RunFlags()) {
+void ApplyFlags(Scenario& sc, const std::vector<RunFlag>& flags, const FlagValues& v) {
+  for (const RunFlag& f : flags) {
     std::string text;
     if (f.is_switch) {
-      const auto it = c.switches.find(f.flag);
-      if (it == c.switches.end() || !it->second) continue;
+      const auto it = v.switches.find(f.flag);
+      if (it == v.switches.end() || !it->second) continue;
       text = "true";
     } else {
-      if (c.given.count(f.flag) == 0) continue;
-      text = c.values.at(f.flag);
+      if (v.given.count(f.flag) == 0) continue;
+      text = v.values.at(f.flag);
       if (text.empty()) throw InputError(std::string(f.flag) + " needs a value");
     }
     if (std::string(f.flag) == "--ramp-reading" &&
         sc.options.influent.profile != model::InfluentProfile::kRamp) {
       throw InputError("--ramp-reading applies only to a ramp scenario");
     }
+    if (std::string(f.flag) == "--ida-ph-error-test") {
+      if (text != "on" && text != "off") {
+        throw InputError("--ida-ph-error-test: '" + text + "' is neither on nor off");
+      }
+      text = text == "on" ? "true" : "false";
+    }
     SetScenarioKeyFromText(sc, f.key, text, f.flag);
   }
+}
+
+void AddRunConfigOptions(CLI::App& sub, RunConfig& c) {
+  sub.add_option("--scenario", c.scenario,
+                 "built-in regulatory (6.1), step (6.2), ramp (6.3), or a scenario file FILE.toml")
+      ->capture_default_str();
+  AddFlagOptions(sub, RunFlags(), c.flags);
+}
+
+RunSetup MakeRunSetup(const RunConfig& c) {
+  RunSetup setup;
+  Scenario& sc = setup.scenario;
+  sc = IsBuiltinScenario(c.scenario) ? BuiltinScenario(c.scenario) : LoadScenarioFile(c.scenario);
+  ApplyFlags(sc, RunFlags(), c.flags);
   FinishScenario(sc);
   if (auto err = control::Validate(sc.options)) throw InputError(*err);
   return setup;
 }
 
+nlohmann::ordered_json EngineCountersJson(const model::EngineStats& e, model::EngineKind kind) {
+  nlohmann::ordered_json j = {{"steps", e.steps},
+                              {"newton_iterations", e.newton_iterations},
+                              {"newton_singular_restarts", e.singular_restarts},
+                              {"newton_negative_restarts", e.negative_restarts},
+                              {"newton_not_converged", e.not_converged},
+                              {"speciation_iterations", e.speciation_iterations}};
+  if (kind == model::EngineKind::kIda) {
+    j["ida_steps"] = e.ida_steps;
+    j["ida_residual_evals"] = e.ida_residual_evals;
+    j["ida_jacobian_evals"] = e.ida_jacobian_evals;
+    j["ida_nonlinear_iterations"] = e.ida_nonlinear_iterations;
+    j["ida_nonlinear_conv_failures"] = e.ida_nonlinear_conv_failures;
+    j["ida_error_test_failures"] = e.ida_error_test_failures;
+    j["ida_restarts"] = e.ida_restarts;
+    j["ida_calc_ic_calls"] = e.ida_calc_ic_calls;
+    j["ida_clamped_concentrations"] = e.ida_clamped_concentrations;
+  }
+  return j;
+}
+
+namespace {
+
+nlohmann::ordered_json VesselJson(const model::MixerState& m) {
+  return {{"weak_acid", m.composition.weak_acid},
+          {"strong_acid", m.composition.strong_acid},
+          {"salt", m.composition.salt},
+          {"base", m.composition.base},
+          {"temperature_k", m.temperature_k}};
+}
+
+nlohmann::ordered_json Number(double v) {
+  return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(nullptr);
+}
+
+}  // namespace
+
+nlohmann::ordered_json FailureJson(const model::EngineFailureInfo& f, bool blender) {
+  nlohmann::ordered_json state;
+  state["midpoint"] = VesselJson(f.state.mixers[0]);
+  state["effluent"] = VesselJson(f.state.mixers[1]);
+  if (blender) state["blender"] = VesselJson(f.state.blender);
+  nlohmann::ordered_json ph = {{"influent", Number(f.ph[0])},
+                               {"midpoint", Number(f.ph[1])},
+                               {"effluent", Number(f.ph[2])}};
+  if (blender) ph["blender"] = Number(f.ph[3]);
+  state["ph"] = ph;
+  return {{"engine", f.engine},   {"call", f.call},       {"sample", f.sample},
+          {"time_s", f.time_s},   {"flag", f.flag},       {"flag_name", f.flag_name},
+          {"message", f.message}, {"state", state}};
+}
+
 nlohmann::ordered_json SummaryJson(const RunConfig& c,
                                    const RunSetup& setup,
-                                   const control::ClosedLoopSummary& s) {
+                                   const control::ClosedLoopSummary& s,
+                                   const model::EngineFailureInfo* failure) {
   const Scenario& sc = setup.scenario;
   nlohmann::ordered_json j;
   j["pmbc_version"] = PMBC_VERSION;
-  j["status"] = "ok";
+  j["status"] = failure ? "failed" : "ok";
+  if (failure) j["failure"] = FailureJson(*failure, sc.options.plant.blender);
   j["scenario"] = sc.name;
   j["scenario_source"] = c.scenario;
   j["engine"] = model::ToString(sc.options.engine);
@@ -112,12 +213,7 @@ nlohmann::ordered_json SummaryJson(const RunConfig& c,
   }
   j["samples_temperature_outside_273_333_k"] = s.samples_temperature_outside_fit;
   j["influent_concentration_clips"] = s.influent_clips;
-  j["engine_counters"] = {{"steps", s.engine.steps},
-                          {"newton_iterations", s.engine.newton_iterations},
-                          {"newton_singular_restarts", s.engine.singular_restarts},
-                          {"newton_negative_restarts", s.engine.negative_restarts},
-                          {"newton_not_converged", s.engine.not_converged},
-                          {"speciation_iterations", s.engine.speciation_iterations}};
+  j["engine_counters"] = EngineCountersJson(s.engine, sc.options.engine);
   if (s.pi_tuning) {
     nlohmann::ordered_json pi;
     if (s.pi_model) {

@@ -25,13 +25,28 @@ struct RunFlag {
 //! Every flag of `pmbc run` that sets a scenario key, in the order they are applied.
 const std::vector<RunFlag>& RunFlags();
 
+//! The ida engine's flags (keys of [ida]), shared by `pmbc run` and `pmbc replay`.
+const std::vector<RunFlag>& IdaFlags();
+
+//! The text given to a set of RunFlags.
+struct FlagValues {
+  std::map<std::string, std::string> values;  //!< flag -> text as given
+  std::map<std::string, bool> switches;       //!< switch flag -> given
+  std::set<std::string> given;                //!< value flags that were given (even empty)
+};
+
+//! Registers `flags` on `sub`, storing what is given in `v`.
+void AddFlagOptions(CLI::App& sub, const std::vector<RunFlag>& flags, FlagValues& v);
+
+//! Sets the scenario key of every flag given, in order, with the file's checks; throws
+//! InputError naming the flag and key. (--ida-ph-error-test takes on or off.)
+void ApplyFlags(Scenario& sc, const std::vector<RunFlag>& flags, const FlagValues& v);
+
 //! Settings of a run as given on the command line. A scenario (built-in or file) sets
 //! everything first; the flags given then override its keys, with the file's checks.
 struct RunConfig {
   std::string scenario = "step";            //!< regulatory | step | ramp | FILE.toml
-  std::map<std::string, std::string> values;  //!< flag -> text as given
-  std::map<std::string, bool> switches;       //!< switch flag -> given
-  std::set<std::string> given;                //!< value flags that were given (even empty)
+  FlagValues flags;                          //!< the RunFlags() given
   std::string csv_path;
   std::string summary_path;
   std::string inputs_path;  //!< --record-inputs: the mixers' inputs of every pass
@@ -50,9 +65,17 @@ void AddRunConfigOptions(CLI::App& sub, RunConfig& cfg);
 //! Checks every setting and builds the run; throws InputError naming the flag and key.
 RunSetup MakeRunSetup(const RunConfig& cfg);
 
-//! The JSON summary: measures, counters and every setting (no wall-clock time).
+//! The engine's counters for the summary (the IDA ones for the ida engine only).
+nlohmann::ordered_json EngineCountersJson(const model::EngineStats& e, model::EngineKind kind);
+
+//! The summary's "failure": where and why the engine failed, and its state there.
+nlohmann::ordered_json FailureJson(const model::EngineFailureInfo& f, bool blender);
+
+//! The JSON summary: measures, counters and every setting (no wall-clock time). With a
+//! failure: status "failed", the failure, and the measures of the passes completed.
 nlohmann::ordered_json SummaryJson(const RunConfig& cfg,
                                    const RunSetup& setup,
-                                   const control::ClosedLoopSummary& s);
+                                   const control::ClosedLoopSummary& s,
+                                   const model::EngineFailureInfo* failure = nullptr);
 
 }  // namespace pmbc::app

@@ -178,7 +178,7 @@ std::vector<Key> MakeKeys() {
   k.push_back(Str("run", "rng", "SPEC 1.6", "random stream", {"qbasic", "pcg64"},
                   [](Scenario& s, const std::string& v) { s.rng = model::ParseRandomKind(v); },
                   [](const Scenario& s) { return model::ToString(s.rng); }));
-  k.push_back(Str("run", "engine", "SPEC 1.2", "plant engine: thesis (explicit Euler, the listing) or exact (docs/engines.md)", {},
+  k.push_back(Str("run", "engine", "SPEC 1.2", "plant engine: thesis (explicit Euler, the listing), exact or ida (docs/engines.md)", {},
                   [](Scenario& s, const std::string& v) {
                     Rethrowing([&] { s.options.engine = model::ParseEngineKind(v); });
                   },
@@ -264,6 +264,69 @@ std::vector<Key> MakeKeys() {
                    [opt](Scenario& s) -> bool& { return opt(s).plant.blender; }));
   k.push_back(Num("plant", "blender_volume_l", "L", "SPEC 1.5: 100 s at 3.11 L/min", "blender volume",
                   1e-9, 1e6, [opt](Scenario& s) -> double& { return opt(s).plant.blender_volume_l; }));
+  // [ida]: the ida engine's settings (run.engine = "ida" only; docs/engines.md section 5)
+  auto ida = [](Scenario& s) -> model::IdaOptions& { return s.options.engine_options.ida; };
+  const std::string ida_src = "docs/engines.md 5";
+  k.push_back(Num("ida", "rtol", "-", ida_src + ": 1e-7 replays the step inputs within 1e-3 pH",
+                  "relative tolerance of every component", 1e-15, 1e-2,
+                  [ida](Scenario& s) -> double& { return ida(s).rtol; }));
+  k.push_back(Num("ida", "atol_concentration", "mol/L", ida_src,
+                  "absolute tolerance of the invariants (and x, delta)", 0.0, 1.0,
+                  [ida](Scenario& s) -> double& { return ida(s).atol_concentration; }));
+  k.push_back(Num("ida", "atol_temperature", "K", ida_src, "absolute tolerance of the temperatures",
+                  0.0, 100.0, [ida](Scenario& s) -> double& { return ida(s).atol_temperature; }));
+  k.push_back(Num("ida", "atol_ph", "pH", ida_src + " (>= 1e-8: see the pH error test at tight rtol)",
+                  "absolute tolerance of the pH components", 0.0, 14.0,
+                  [ida](Scenario& s) -> double& { return ida(s).atol_ph; }));
+  {
+    Key order{.section = "ida", .name = "max_order", .type = ValueType::kInteger, .source = "IDA (BDF)",
+              .doc = "maximum BDF order (IDASetMaxOrd)", .min = 1, .max = 5};
+    order.set = [](Scenario& s, const Value& v) {
+      s.options.engine_options.ida.max_order = static_cast<int>(v.integer);
+    };
+    order.get = [](const Scenario& s) { return nlohmann::ordered_json(s.options.engine_options.ida.max_order); };
+    k.push_back(order);
+  }
+  k.push_back(Num("ida", "max_step_s", "s", "IDA (IDASetMaxStep)", "step cap; inf: none but the sample",
+                  1e-12, kInf, [ida](Scenario& s) -> double& { return ida(s).max_step_s; }));
+  {
+    Key steps{.section = "ida", .name = "max_steps", .type = ValueType::kInteger, .source = "IDA default 500",
+              .doc = "steps per sample before IDA_TOO_MUCH_WORK (IDASetMaxNumSteps)", .min = 1, .max = 1e9};
+    steps.set = [](Scenario& s, const Value& v) { s.options.engine_options.ida.max_steps = static_cast<long>(v.integer); };
+    steps.get = [](const Scenario& s) { return nlohmann::ordered_json(s.options.engine_options.ida.max_steps); };
+    k.push_back(steps);
+  }
+  k.push_back(Bool("ida", "ph_error_test", ida_src, "the pH components in IDA's local error test (false: IDASetSuppressAlg)",
+                   [ida](Scenario& s) -> bool& { return ida(s).ph_in_error_test; }));
+  k.push_back(Str("ida", "formulation", ida_src, "algebraic unknowns per point",
+                  {"ph-log-ratio", "ph-charge-balance", "x-delta"},
+                  [](Scenario& s, const std::string& v) {
+                    s.options.engine_options.ida.formulation = model::ParseIdaFormulation(v);
+                  },
+                  [](const Scenario& s) { return model::ToString(s.options.engine_options.ida.formulation); }));
+  k.push_back(Str("ida", "algebra", ida_src, "dae: pH inside the DAE; afterwards: ablation, the ODE in IDA and pH solved after",
+                  {"dae", "afterwards"},
+                  [](Scenario& s, const std::string& v) {
+                    s.options.engine_options.ida.algebra = model::ParseIdaAlgebra(v);
+                  },
+                  [](const Scenario& s) { return model::ToString(s.options.engine_options.ida.algebra); }));
+  k.push_back(Str("ida", "restart", ida_src, "how each sample's restart is made consistent",
+                  {"scalar", "calc-ic-slope", "calc-ic"},
+                  [](Scenario& s, const std::string& v) {
+                    s.options.engine_options.ida.restart = model::ParseIdaRestart(v);
+                  },
+                  [](const Scenario& s) { return model::ToString(s.options.engine_options.ida.restart); }));
+  k.push_back(Str("ida", "initial_step", ida_src, "the first step after a restart",
+                  {"curvature", "last", "ida"},
+                  [](Scenario& s, const std::string& v) {
+                    s.options.engine_options.ida.initial_step = model::ParseIdaInitialStep(v);
+                  },
+                  [](const Scenario& s) { return model::ToString(s.options.engine_options.ida.initial_step); }));
+  k.push_back(Num("ida", "initial_step_safety", "-", ida_src, "initial_step curvature: h0 = this sqrt(2 / norm(y''))",
+                  1e-6, 1e6, [ida](Scenario& s) -> double& { return ida(s).initial_step_safety; }));
+  k.push_back(Num("ida", "nonlinear_convergence_coefficient", "-", "IDA default 0.33 (IDASetNonlinConvCoef)",
+                  "safety factor of the Newton convergence test", 1e-6, 1.0,
+                  [ida](Scenario& s) -> double& { return ida(s).nonlinear_convergence_coefficient; }));
   // [instruments]
   k.push_back(Num("instruments", "ph_lag", "-", "PMBC.BAS PrcsLag: alpha = 0.08 (text: 7 s)",
                   "pH probe lag coefficient per 0.2 s", 1e-12, 1.0,
@@ -632,7 +695,7 @@ Scenario ParseScenario(const std::string& text, const std::string& source) {
     for (const Key& k : Keys()) known_section = known_section || k.section == section;
     if (!known_section) {
       throw InputError(where + ": unknown section [" + section +
-                       "]; sections are run, influent, disturbances, plant, instruments, valve, "
+                       "]; sections are run, influent, disturbances, plant, ida, instruments, valve, "
                        "controller, split, trigger, estimator, pi (docs/scenarios.md)");
     }
     for (const auto& [name_key, node] : *table) {
