@@ -1,8 +1,10 @@
 add_library(pmbc_model
+  eigen_linear_solver.cpp
   equilibrium.cpp
   equilibrium_thesis.cpp
   exact_engine.cpp
   exact_mixer.cpp
+  fast_nvector.cpp
   ida_engine.cpp
   ida_options.cpp
   influent.cpp

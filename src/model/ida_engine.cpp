@@ -10,7 +10,9 @@
 #include <stdexcept>
 #include <utility>
 
+#include "model/eigen_linear_solver.hpp"
 #include "model/equilibrium.hpp"
+#include "model/fast_nvector.hpp"
 
 namespace pmbc::model {
 namespace {
@@ -46,6 +48,9 @@ IdaEngine::IdaEngine(const PlantParams& params, const PlantState& initial, const
   yp_.reset(CheckNew(N_VNew_Serial(n, ctx_), "N_VNew_Serial"));
   id_.reset(CheckNew(N_VNew_Serial(n, ctx_), "N_VNew_Serial"));
   atol_.reset(CheckNew(N_VNew_Serial(n, ctx_), "N_VNew_Serial"));
+  if (options.fast_vector_ops) {
+    for (N_Vector v : {y_.get(), yp_.get(), id_.get(), atol_.get()}) UseFastSerialOps(v);
+  }
   N_VConst(0.0, y_.get());
   N_VConst(0.0, yp_.get());
   dae_.SetState(initial, Span(y_.get()));
@@ -84,7 +89,11 @@ IdaEngine::IdaEngine(const PlantParams& params, const PlantState& initial, const
     CheckIda(IDASetMaxStep(mem, options.max_step_s), "IDASetMaxStep");
   }
   a_.reset(CheckNew(SUNDenseMatrix(n, n, ctx_), "SUNDenseMatrix"));
-  ls_.reset(CheckNew(SUNLinSol_Dense(y_.get(), a_.get(), ctx_), "SUNLinSol_Dense"));
+  if (options.linear_solver == IdaLinearSolver::kEigen) {
+    ls_ = MakeEigenDenseLinearSolver(ctx_, dae_.size());
+  } else {
+    ls_.reset(CheckNew(SUNLinSol_Dense(y_.get(), a_.get(), ctx_), "SUNLinSol_Dense"));
+  }
   CheckIda(IDASetLinearSolver(mem, ls_.get(), a_.get()), "IDASetLinearSolver");
   CheckIda(IDASetJacFn(mem, &IdaEngine::JacobianCallback), "IDASetJacFn");
   saved_y_.resize(dae_.size());

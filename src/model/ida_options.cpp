@@ -93,6 +93,16 @@ std::string ToString(IdaRestart r) {
   return "calc-ic-slope";
 }
 
+IdaLinearSolver ParseIdaLinearSolver(const std::string& name) {
+  if (name == "eigen") return IdaLinearSolver::kEigen;
+  if (name == "dense") return IdaLinearSolver::kSundialsDense;
+  throw std::invalid_argument("unknown IDA linear solver '" + name + "'; choose eigen or dense");
+}
+
+std::string ToString(IdaLinearSolver s) {
+  return s == IdaLinearSolver::kSundialsDense ? "dense" : "eigen";
+}
+
 IdaInitialStep ParseIdaInitialStep(const std::string& name) {
   if (name == "last") return IdaInitialStep::kLast;
   if (name == "ida") return IdaInitialStep::kIda;

@@ -50,6 +50,12 @@ enum class IdaInitialStep {
   kCurvature,
 };
 
+//! The dense direct solver of IDA's Newton iteration matrix.
+enum class IdaLinearSolver {
+  kEigen,  //!< Eigen's partial-pivot LU (eigen_linear_solver.hpp), built with pmbc's flags; the default
+  kSundialsDense,  //!< SUNDIALS's SUNLinSol_Dense (as the platform's library was built)
+};
+
 //! Settings of the ida engine. Tolerances: IDA's weights are 1 / (rtol |y_i| + atol_i).
 struct IdaOptions {
   double rtol = 1e-7;                 //!< relative tolerance of every component [-]
@@ -59,7 +65,10 @@ struct IdaOptions {
   int max_order = 5;                  //!< BDF order cap, 1..5 (IDASetMaxOrd) [-]
   //! Step cap (IDASetMaxStep) [s]; infinity: none but the sample (the stop time bounds it).
   double max_step_s = std::numeric_limits<double>::infinity();
-  long max_steps = 500;               //!< steps per sample before IDA_TOO_MUCH_WORK (IDASetMaxNumSteps) [-]
+  //! Steps per sample before IDA_TOO_MUCH_WORK (IDASetMaxNumSteps) [-]. IDA's default, 500,
+  //! is meant for long output intervals; with the pH in the error test at tight tolerances a
+  //! few samples need thousands (docs/engines.md 5.4), so the cap is per sample and generous.
+  long max_steps = 20000;
   //! The pH components in IDA's local error test (false: IDASetSuppressAlg, steps are chosen
   //! by the balances alone and pH is only solved by the corrector).
   bool ph_in_error_test = true;
@@ -67,6 +76,10 @@ struct IdaOptions {
   //! stops when its estimated error is below this in the error norm [-] (IDA's default 0.33).
   double nonlinear_convergence_coefficient = 0.33;
   IdaFormulation formulation = IdaFormulation::kPhLogRatio;
+  IdaLinearSolver linear_solver = IdaLinearSolver::kEigen;
+  //! The serial N_Vector's arithmetic from pmbc's build (fast_nvector.hpp) instead of the
+  //! platform library's; the same operations, faster where the library is unoptimised.
+  bool fast_vector_ops = true;
   IdaAlgebra algebra = IdaAlgebra::kInDae;
   IdaRestart restart = IdaRestart::kScalar;
   IdaInitialStep initial_step = IdaInitialStep::kCurvature;
@@ -93,6 +106,9 @@ std::string ToString(IdaAlgebra a);
 //! "calc-ic", "calc-ic-slope", "scalar"
 IdaRestart ParseIdaRestart(const std::string& name);
 std::string ToString(IdaRestart r);
+//! "eigen", "dense"
+IdaLinearSolver ParseIdaLinearSolver(const std::string& name);
+std::string ToString(IdaLinearSolver s);
 //! "last", "ida", "curvature"
 IdaInitialStep ParseIdaInitialStep(const std::string& name);
 std::string ToString(IdaInitialStep s);
