@@ -57,7 +57,7 @@ const std::vector<RunFlag>& IdaFlags() {
        false},
       {"--ida-max-order", "ida.max_order", "ida engine: maximum BDF order, 1-5 (5)", false},
       {"--ida-max-step", "ida.max_step_s", "ida engine: step cap [s] (inf: the sample)", false},
-      {"--ida-max-steps", "ida.max_steps", "ida engine: steps per sample before failing (500)", false},
+      {"--ida-max-steps", "ida.max_steps", "ida engine: steps per sample before failing (20000)", false},
       {"--ida-ph-error-test", "ida.ph_error_test",
        "ida engine: on (default) or off: the pH in IDA's local error test", false},
       {"--ida-formulation", "ida.formulation",

@@ -290,7 +290,7 @@ std::vector<Key> MakeKeys() {
   k.push_back(Num("ida", "max_step_s", "s", "IDA (IDASetMaxStep)", "step cap; inf: none but the sample",
                   1e-12, kInf, [ida](Scenario& s) -> double& { return ida(s).max_step_s; }));
   {
-    Key steps{.section = "ida", .name = "max_steps", .type = ValueType::kInteger, .source = "IDA default 500",
+    Key steps{.section = "ida", .name = "max_steps", .type = ValueType::kInteger, .source = "docs/engines.md 5.4 (IDA's default 500 is too few at tight rtol)",
               .doc = "steps per sample before IDA_TOO_MUCH_WORK (IDASetMaxNumSteps)", .min = 1, .max = 1e9};
     steps.set = [](Scenario& s, const Value& v) { s.options.engine_options.ida.max_steps = static_cast<long>(v.integer); };
     steps.get = [](const Scenario& s) { return nlohmann::ordered_json(s.options.engine_options.ida.max_steps); };
