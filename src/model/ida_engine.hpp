@@ -5,10 +5,12 @@
 // IDA's algebraic component at the sample's stop time.
 //
 // Every sample is a restart [SPEC 1.2]: the inputs and dG jump there, so the algebraic
-// part is inconsistent too, not only y'. Each Step re-initialises IDA (IDAReInit) and makes
-// (y, y') consistent as IdaOptions::restart says, then integrates to the stop time t + dt,
-// starting from the step IDA would have taken next. IDA's counters are summed across the
-// restarts. docs/engines.md (section 5) gives the formulation, the restart and the figures.
+// part is inconsistent too, not only y'. Each Step makes (y, y') consistent as
+// IdaOptions::restart says (by default: each pH by the bracketed scalar solve from the previous
+// pH, y' from the balances and the differentiated constraint [IDA Eq. 6]), re-initialises IDA
+// (IDAReInit), picks the first step (by default from the curvature [IDA Eq. 7]) and integrates
+// to the stop time dt. IDA's counters are summed across the restarts. docs/engines.md
+// (section 5) gives the formulation, the restart procedure and the figures.
 #pragma once
 
 #include <array>
