@@ -15,6 +15,16 @@ namespace pmbc::app {
 void WriteFileAtomically(const std::string& path, const std::function<void(std::ostream&)>& write) {
   namespace fs = std::filesystem;
   const fs::path target(path);
+  std::error_code special_ec;
+  if (fs::exists(target, special_ec) && !fs::is_regular_file(target, special_ec)) {
+    // /dev/null, a FIFO, a terminal: write in place; renaming over it would replace a device.
+    std::ofstream out(target, std::ios::binary);
+    if (!out) throw InputError("cannot write '" + path + "'");
+    write(out);
+    out.flush();
+    if (!out) throw InputError("writing '" + path + "' failed");
+    return;
+  }
   fs::path tmp = target;
   tmp += ".tmp." + std::to_string(::getpid());
   {

@@ -1,11 +1,16 @@
 add_library(pmbc_model
+  eigen_linear_solver.cpp
   equilibrium.cpp
   equilibrium_thesis.cpp
   exact_engine.cpp
   exact_mixer.cpp
+  fast_nvector.cpp
+  ida_engine.cpp
+  ida_options.cpp
   influent.cpp
   mass_balance.cpp
   mixer.cpp
+  mixer_dae.cpp
   plant_engine.cpp
   random.cpp
   replay.cpp
@@ -14,4 +19,5 @@ add_library(pmbc_model
   water.cpp
 )
 target_include_directories(pmbc_model PUBLIC ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(pmbc_model PUBLIC Eigen3::Eigen)
+target_link_libraries(pmbc_model PUBLIC Eigen3::Eigen SUNDIALS::ida SUNDIALS::nvecserial
+                                         SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense)

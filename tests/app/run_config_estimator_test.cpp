@@ -16,8 +16,8 @@ namespace {
 RunConfig Flags(std::initializer_list<std::pair<const char*, const char*>> flags) {
   RunConfig c;
   for (const auto& [flag, value] : flags) {
-    c.values[flag] = value;
-    c.given.insert(flag);
+    c.flags.values[flag] = value;
+    c.flags.given.insert(flag);
   }
   return c;
 }
