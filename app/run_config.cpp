@@ -126,10 +126,16 @@ nlohmann::ordered_json SummaryJson(const RunConfig& c,
   j["base_used_mol"] = s.base_used_mol;
   j["time_outside_setpoint_0_5_s"] = s.time_outside_half_s;
   j["time_outside_setpoint_1_s"] = s.time_outside_one_s;
+  j["ph_out_max"] = s.ph_out_max;
+  j["ph_out_min"] = s.ph_out_min;
+  j["af_fict_min"] = s.af_fict_min;  // NaN (null) for the PI baseline
+  j["time_setpoint_zero_s"] = s.time_setpoint_zero_s;
   if (sc.options.plant.blender) {
     j["blender"] = {{"iae_true", s.blend_iae_true},
                     {"time_outside_setpoint_0_5_s", s.blend_time_outside_half_s},
-                    {"time_outside_setpoint_1_s", s.blend_time_outside_one_s}};
+                    {"time_outside_setpoint_1_s", s.blend_time_outside_one_s},
+                    {"ph_max", s.blend_ph_max},
+                    {"ph_min", s.blend_ph_min}};
   }
   j["samples_temperature_outside_273_333_k"] = s.samples_temperature_outside_fit;
   j["influent_concentration_clips"] = s.influent_clips;

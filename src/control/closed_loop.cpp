@@ -111,6 +111,14 @@ ClosedLoopSummary RunClosedLoop(const ClosedLoopOptions& o,
       if (step.adapted && !previous_instant_adapted) ++sum.parameterization_episodes;
       previous_instant_adapted = step.adapted;
     }
+    sum.ph_out_max = std::fmax(sum.ph_out_max, pv.ph[2]);  // fmax(NaN, x) = x
+    sum.ph_out_min = std::fmin(sum.ph_out_min, pv.ph[2]);
+    if (o.plant.blender) {
+      sum.blend_ph_max = std::fmax(sum.blend_ph_max, pv.ph_blend);
+      sum.blend_ph_min = std::fmin(sum.blend_ph_min, pv.ph_blend);
+    }
+    sum.af_fict_min = std::fmin(sum.af_fict_min, step.af_fict);
+    if (step.setpoint_lpm == 0.0) sum.time_setpoint_zero_s += dt;
     const double dev = std::abs(pv.ph[2] - setpoint);
     if (dev > 0.5) sum.time_outside_half_s += dt;
     if (dev > 1.0) sum.time_outside_one_s += dt;

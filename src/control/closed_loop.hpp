@@ -6,6 +6,7 @@
 
 #include <array>
 #include <functional>
+#include <limits>
 
 #include "control/controller.hpp"
 #include "control/pi.hpp"
@@ -89,6 +90,17 @@ struct ClosedLoopSummary {
   double blend_iae_true = 0.0;
   double blend_time_outside_half_s = 0.0;
   double blend_time_outside_one_s = 0.0;
+  //! Extremes of the true pH over every pass: the effluent's, and the blender's (NaN
+  //! without one); the excursions of W89 6.2 and 6.4 [-].
+  double ph_out_max = std::numeric_limits<double>::quiet_NaN();
+  double ph_out_min = std::numeric_limits<double>::quiet_NaN();
+  double blend_ph_max = std::numeric_limits<double>::quiet_NaN();
+  double blend_ph_min = std::numeric_limits<double>::quiet_NaN();
+  //! Lowest fictitious-acid Af the model held over the run (NaN for the PI baseline): below
+  //! zero when an estimator returned a negative acid [mol/L].
+  double af_fict_min = std::numeric_limits<double>::quiet_NaN();
+  //! Time with the base flow set point at 0 L/min after a pass (SSINV's result clipped) [s].
+  double time_setpoint_zero_s = 0.0;
   int samples_temperature_outside_fit = 0;  //!< passes with any T outside 273-333 K
   int influent_clips = 0;             //!< concentrations clipped at zero (count)
   model::EngineStats engine;

@@ -19,6 +19,7 @@
 #include <gtest/gtest.h>
 
 #include "cli_test_util.hpp"
+#include "measures.hpp"
 #include "results_db.hpp"
 
 namespace pmbc::app {
@@ -105,7 +106,8 @@ TEST(Batch, Table65GivesTheSameResultsTableWithOneAndTwoJobs) {
   EXPECT_TRUE(Contains(one.out, "study table-6-5: 20 cases (5 settings x seeds 137, 747, 274, 3117, qbasic)"));
   EXPECT_TRUE(Contains(two.out, "j2.sqlite holds 20 of 20 cases: 20 ok, 0 failed"));
   const std::string d1 = Dump(dir / "j1.sqlite");
-  EXPECT_EQ(std::count(d1.begin(), d1.end(), '\n'), 20 * (10 + 22 + 2 + 1));  // 35 columns and a separator per row
+  // 10 columns before the measures, the measures, settings and summary, and a separator per row
+  EXPECT_EQ(std::count(d1.begin(), d1.end(), '\n'), static_cast<std::ptrdiff_t>(20 * (10 + Measures().size() + 2 + 1)));
   EXPECT_EQ(d1, Dump(dir / "j2.sqlite"));
   EXPECT_EQ(QueryInt(dir / "j2.sqlite", "SELECT count(DISTINCT worker) FROM timings"), 2);
   // Progress goes to standard error only: lines, as stderr is not a terminal here.

@@ -2,6 +2,7 @@
 // and the level of Table 6.4, over the thesis's seeds.
 #include "control/closed_loop.hpp"
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <cstdint>
@@ -184,6 +185,47 @@ TEST(ClosedLoop, InvalidOptionsAreRejected) {
   o = {};
   o.duration_s = 0.0;
   EXPECT_THROW(RunClosedLoop(o, rng), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace pmbc::control
+
+namespace pmbc::control {
+namespace {
+
+TEST(ClosedLoop, SummaryExtremesAndZeroSetpointTimeMatchThePasses) {
+  ClosedLoopOptions o;
+  o.plant.blender = true;
+  o.instruments.ph_bias = {0.0, 0.0, 0.67};  // loses the step: Af < 0, the set point clipped to 0
+  double max = -1.0, min = 15.0, bmax = -1.0, bmin = 15.0, af_min = 1.0, zero_s = 0.0;
+  model::QBasicRandom rng(747.0);
+  const ClosedLoopSummary s = RunClosedLoop(o, rng, [&](const PassRecord& r) {
+    max = std::max(max, r.ph[2]);
+    min = std::min(min, r.ph[2]);
+    bmax = std::max(bmax, r.ph_blend);
+    bmin = std::min(bmin, r.ph_blend);
+    af_min = std::min(af_min, r.af_fict);
+    if (r.base_flow_sp_lpm == 0.0) zero_s += o.plant.dt_s;
+  });
+  EXPECT_EQ(s.ph_out_max, max);
+  EXPECT_EQ(s.ph_out_min, min);
+  EXPECT_EQ(s.blend_ph_max, bmax);
+  EXPECT_EQ(s.blend_ph_min, bmin);
+  EXPECT_EQ(s.af_fict_min, af_min);
+  EXPECT_LT(s.af_fict_min, 0.0);
+  EXPECT_EQ(s.time_setpoint_zero_s, zero_s);
+  EXPECT_GT(s.time_setpoint_zero_s, 0.0);
+  EXPECT_LT(s.blend_ph_max, s.ph_out_max);  // the blender damps the excursion (W89 6.4)
+  EXPECT_GT(s.blend_ph_min, s.ph_out_min);
+}
+
+TEST(ClosedLoop, WithoutABlenderItsExtremesAreNaN) {
+  model::QBasicRandom rng(747.0);
+  const ClosedLoopSummary s = RunClosedLoop(ClosedLoopOptions{}, rng);
+  EXPECT_TRUE(std::isnan(s.blend_ph_max));
+  EXPECT_TRUE(std::isnan(s.blend_ph_min));
+  EXPECT_GT(s.ph_out_max, 11.0);  // W89 6.2: near 12.3 after the 400 s upset
+  EXPECT_LT(s.ph_out_min, 5.2);   // near 4.5 after the 1200 s upset
 }
 
 }  // namespace
