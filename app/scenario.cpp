@@ -286,6 +286,18 @@ std::vector<Key> MakeKeys() {
                       return s.options.instruments.ph_bias[static_cast<std::size_t>(i)];
                     }));
   }
+  k.push_back(Str("instruments", "ph_bias_scope", "W89 6.5 (the bias's reach is not stated); docs/reproduction.md",
+                  "readings: the bias is in every use of the reading; control-law: only in the unfiltered "
+                  "reading of the GMC law, trigger and IAE, not in the filtered readings AdaptPar fits",
+                  {"readings", "control-law"},
+                  [](Scenario& s, const std::string& v) {
+                    s.options.instruments.ph_bias_scope =
+                        v == "readings" ? model::PhBiasScope::kReadings : model::PhBiasScope::kControlLaw;
+                  },
+                  [](const Scenario& s) {
+                    return s.options.instruments.ph_bias_scope == model::PhBiasScope::kReadings
+                               ? std::string("readings") : std::string("control-law");
+                  }));
   k.push_back(Num("instruments", "af_bias_lpm", "L/min", "W89 6.5 (text): wastewater flow +-0.095",
                   "wastewater flow meter calibration error", -10.0, 10.0,
                   [opt](Scenario& s) -> double& { return opt(s).instruments.af_bias_lpm; }));

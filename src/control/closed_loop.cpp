@@ -83,7 +83,15 @@ ClosedLoopSummary RunClosedLoop(const ClosedLoopOptions& o,
     // Filter the process variable readings
     ebfcf = .6 * r.base_flow_lpm + .4 * ebfcf;
     eafcf = .6 * r.wastewater_flow_lpm + .4 * eafcf;
-    for (int p = 2; p >= 0; --p) ph_filt[p] = .6 * r.ph[p] + .4 * ph_filt[p];
+    if (o.instruments.ph_bias_scope == model::PhBiasScope::kReadings) {
+      for (int p = 2; p >= 0; --p) ph_filt[p] = .6 * r.ph[p] + .4 * ph_filt[p];
+    } else {
+      // DEVIATION [W89 6.5], option only: the bias reaches the control law, not the fit.
+      for (int p = 2; p >= 0; --p) {
+        const double unbiased = r.ph[p] - o.instruments.ph_bias[static_cast<std::size_t>(p)];
+        ph_filt[p] = .6 * unbiased + .4 * ph_filt[p];
+      }
+    }
 
     estimation::UpdateBaseEstimates(base, ebfcf, eafcf, split, o.controller.base_balance);
 

@@ -11,6 +11,14 @@ namespace pmbc::model {
 //! Discrete first-order lag per sample: y = a u + (1 - a) y. [PMBC.BAS PrcsLag]
 inline double Lag(double u, double y, double a) { return u * a + y * (1.0 - a); }
 
+//! Which readings a pH calibration error reaches. The thesis says only that the effluent
+//! reading "had a continuous bias of 0.67 pH units added" (W89 6.5); the listing has no bias.
+enum class PhBiasScope {
+  kReadings,    //!< the probe's reading: the GMC law, the trigger, the IAE and (filtered) AdaptPar
+  kControlLaw,  //!< only the unfiltered reading of the GMC law, the trigger and the IAE; the
+                //!< 0.6/0.4-filtered readings that AdaptPar fits stay unbiased (a reading of 6.5)
+};
+
 //! Instrument settings. The code's lags are the default: a = 0.08 for pH (tau 2.5 s) and
 //! 0.0285 for flows (tau 7 s); the text says the opposite. [SPEC 1.3]
 struct InstrumentOptions {
@@ -23,6 +31,7 @@ struct InstrumentOptions {
   std::array<double, 3> ph_bias = {0.0, 0.0, 0.0};  //!< influent, midpoint, effluent [pH]
   double af_bias_lpm = 0.0;      //!< wastewater flow meter [L/min]
   double bf_bias_lpm = 0.0;      //!< base flow meter [L/min]
+  PhBiasScope ph_bias_scope = PhBiasScope::kReadings;  //!< where ph_bias reaches
 };
 
 //! Lagged instrument states, initialised as PMBC.BAS sets them.

@@ -228,5 +228,30 @@ TEST(ClosedLoop, WithoutABlenderItsExtremesAreNaN) {
   EXPECT_LT(s.ph_out_min, 5.2);   // near 4.5 after the 1200 s upset
 }
 
+// The bias's scope: with "control-law" the filtered readings AdaptPar fits carry no bias;
+// with "readings" (the default) they carry 0.6 of it after the first pass's filter.
+TEST(ClosedLoop, ControlLawBiasScopeLeavesTheFilteredReadingsUnbiased) {
+  auto first_pass = [](double bias, model::PhBiasScope scope) {
+    ClosedLoopOptions o;
+    o.duration_s = 0.4;  // one pass
+    o.instruments.ph_bias = {0.0, 0.0, bias};
+    o.instruments.ph_bias_scope = scope;
+    model::QBasicRandom rng(747.0);
+    PassRecord first;
+    RunClosedLoop(o, rng, [&first](const PassRecord& r) { first = r; });
+    return first;
+  };
+  const PassRecord none = first_pass(0.0, model::PhBiasScope::kReadings);
+  const PassRecord law = first_pass(0.67, model::PhBiasScope::kControlLaw);
+  const PassRecord all = first_pass(0.67, model::PhBiasScope::kReadings);
+  constexpr double kRoundTol = 1e-15;  // (x + b) - b rounds once
+  EXPECT_NEAR(law.ph_filtered[2], none.ph_filtered[2], kRoundTol * 8.0);
+  EXPECT_NEAR(all.ph_filtered[2] - none.ph_filtered[2], 0.6 * 0.67, 1e-12);
+  EXPECT_EQ(law.ph_measured[2], all.ph_measured[2]);  // the control law reads the bias either way
+  // A zero bias leaves every scope's run bit-identical.
+  const PassRecord zero_law = first_pass(0.0, model::PhBiasScope::kControlLaw);
+  EXPECT_EQ(zero_law.ph_filtered, none.ph_filtered);
+}
+
 }  // namespace
 }  // namespace pmbc::control
