@@ -8,6 +8,7 @@ add_library(pmbc_app
   cmd_scenario_keys.cpp
   cmd_replay.cpp
   inputs_csv.cpp
+  batch_runner.cpp
   cmd_batch.cpp
   cmd_report.cpp
   golden.cpp
