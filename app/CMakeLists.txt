@@ -10,6 +10,7 @@ add_library(pmbc_app
   inputs_csv.cpp
   batch_runner.cpp
   cmd_batch.cpp
+  cmd_reproduce.cpp
   cmd_report.cpp
   golden.cpp
   measures.cpp
@@ -18,6 +19,9 @@ add_library(pmbc_app
   results_db.cpp
   stats.cpp
   study.cpp
+  reproduction.cpp
+  reproduction_page.cpp
+  thesis_values.cpp
   run_config.cpp
   scenario.cpp
 )

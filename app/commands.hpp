@@ -19,5 +19,6 @@ void AddPlotCommand(CLI::App& app, CommandAction& action);
 void AddReplayCommand(CLI::App& app, CommandAction& action);
 void AddBatchCommand(CLI::App& app, CommandAction& action);
 void AddReportCommand(CLI::App& app, CommandAction& action);
+void AddReproduceCommand(CLI::App& app, CommandAction& action);
 
 }  // namespace pmbc::app

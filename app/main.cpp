@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
   AddReplayCommand(app, action);
   AddBatchCommand(app, action);
   AddReportCommand(app, action);
+  AddReproduceCommand(app, action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -1,0 +1,108 @@
+// `pmbc reproduce`: run the shipped studies over the thesis's seeds and over PCG64 seeds with
+// a list of engines, and write docs/reproduction.md: the thesis's numbers beside pmbc's, with
+// 95 % intervals and verdicts. [docs/reproduction.md, docs/cli.md]
+#include <iostream>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "atomic_file.hpp"
+#include "cli_error.hpp"
+#include "commands.hpp"
+#include "reproduction.hpp"
+
+namespace pmbc::app {
+namespace {
+
+struct ReproduceConfig {
+  ReproduceOptions options;
+  std::string engines = "thesis,exact";
+  std::string thesis_seeds;
+  std::string progress = "none";
+  std::string out;
+};
+
+std::vector<std::string> SplitComma(const std::string& text) {
+  std::vector<std::string> out;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    while (!item.empty() && item.front() == ' ') item.erase(item.begin());
+    while (!item.empty() && item.back() == ' ') item.pop_back();
+    if (!item.empty()) out.push_back(item);
+  }
+  return out;
+}
+
+int RunReproduce(ReproduceConfig cfg) {
+  ReproduceOptions& o = cfg.options;
+  o.engines = SplitComma(cfg.engines);
+  for (const std::string& s : SplitComma(cfg.thesis_seeds)) {
+    try {
+      std::size_t used = 0;
+      const long long v = std::stoll(s, &used);
+      if (used != s.size() || v < 0) throw std::invalid_argument(s);
+      o.thesis_seeds.push_back(v);
+    } catch (const std::exception&) {
+      throw InputError("--thesis-seeds '" + s + "': expected whole numbers >= 0, e.g. 747,137");
+    }
+  }
+  o.progress = ParseProgressMode(cfg.progress);
+  // The command as the page states it: the options that differ from the defaults.
+  const ReproduceOptions defaults;
+  std::string cmd = "pmbc reproduce";
+  if (!cfg.out.empty()) cmd += " --out " + cfg.out;
+  if (o.studies_dir != defaults.studies_dir) cmd += " --studies " + o.studies_dir;
+  if (o.seeds != defaults.seeds) cmd += " --seeds " + std::to_string(o.seeds);
+  if (o.master != defaults.master) cmd += " --master " + std::to_string(o.master);
+  if (cfg.engines != "thesis,exact") cmd += " --engines " + cfg.engines;
+  if (!cfg.thesis_seeds.empty()) cmd += " --thesis-seeds " + cfg.thesis_seeds;
+  cmd += " --jobs " + std::to_string(o.jobs);
+  o.command = cmd;
+  const Reproduction r = Reproduce(o, std::cerr);
+  if (cfg.out.empty() || cfg.out == "-") {
+    std::cout << r.page;
+  } else {
+    WriteFileAtomically(cfg.out, [&r](std::ostream& os) { os << r.page; });
+  }
+  std::cerr << "pmbc reproduce: " << r.cases << " cases (" << r.ran << " run now, " << r.failed
+            << " failed) in " << static_cast<long long>(r.wall_s + 0.5) << " s"
+            << (cfg.out.empty() ? "" : "; wrote " + cfg.out) << "\n";
+  return kExitOk;
+}
+
+}  // namespace
+
+void AddReproduceCommand(CLI::App& app, CommandAction& action) {
+  auto cfg = std::make_shared<ReproduceConfig>();
+  auto* sub = app.add_subcommand("reproduce",
+                                 "Run the shipped studies (the thesis's seeds with QuickBASIC's "
+                                 "stream, and PCG64 seeds over a list of\n"
+                                 "engines) and write the thesis's numbers beside pmbc's, with 95 % "
+                                 "intervals and verdicts (Markdown).\n"
+                                 "docs/reproduction.md");
+  sub->add_option("--out", cfg->out, "write the page here (atomically) instead of standard output");
+  sub->add_option("--studies", cfg->options.studies_dir, "folder of the shipped studies")
+      ->capture_default_str();
+  sub->add_option("--seeds", cfg->options.seeds, "PCG64 seeds per study")->capture_default_str();
+  sub->add_option("--master", cfg->options.master, "SplitMix64 master of the PCG64 seeds")
+      ->capture_default_str();
+  sub->add_option("--engines",
+                  cfg->engines,
+                  "engines of the PCG64 part, comma-separated (thesis, exact, ...)")
+      ->capture_default_str();
+  sub->add_option(
+      "--thesis-seeds",
+      cfg->thesis_seeds,
+      "QuickBASIC seeds instead of the studies' own (747,137,274,3117), comma-separated");
+  sub->add_option("--jobs,-j", cfg->options.jobs, "threads running cases")->capture_default_str();
+  sub->add_option("--db-dir",
+                  cfg->options.db_dir,
+                  "keep the results dbs in this folder (and resume from them); default: in memory");
+  sub->add_option("--progress", cfg->progress, "auto, bar, lines or none (standard error)")
+      ->capture_default_str();
+  sub->callback([cfg, &action] { action = [cfg] { return RunReproduce(*cfg); }; });
+}
+
+}  // namespace pmbc::app
