@@ -11,7 +11,9 @@ add_library(pmbc_app
   cmd_estimator_study.cpp
   estimation_io.cpp
   inputs_csv.cpp
+  batch_runner.cpp
   cmd_batch.cpp
+  cmd_reproduce.cpp
   cmd_report.cpp
   golden.cpp
   measures.cpp
@@ -20,6 +22,9 @@ add_library(pmbc_app
   results_db.cpp
   stats.cpp
   study.cpp
+  reproduction.cpp
+  reproduction_page.cpp
+  thesis_values.cpp
   run_config.cpp
   scenario.cpp
 )

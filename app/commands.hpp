@@ -21,5 +21,6 @@ void AddBatchCommand(CLI::App& app, CommandAction& action);
 void AddReportCommand(CLI::App& app, CommandAction& action);
 void AddEstimateCommand(CLI::App& app, CommandAction& action);
 void AddEstimatorStudyCommand(CLI::App& app, CommandAction& action);
+void AddReproduceCommand(CLI::App& app, CommandAction& action);
 
 }  // namespace pmbc::app

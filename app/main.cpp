@@ -26,6 +26,7 @@ int main(int argc, char** argv) {
   AddReportCommand(app, action);
   AddEstimateCommand(app, action);
   AddEstimatorStudyCommand(app, action);
+  AddReproduceCommand(app, action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

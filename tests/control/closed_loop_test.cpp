@@ -2,6 +2,7 @@
 // and the level of Table 6.4, over the thesis's seeds.
 #include "control/closed_loop.hpp"
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <cstdint>
@@ -184,6 +185,72 @@ TEST(ClosedLoop, InvalidOptionsAreRejected) {
   o = {};
   o.duration_s = 0.0;
   EXPECT_THROW(RunClosedLoop(o, rng), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace pmbc::control
+
+namespace pmbc::control {
+namespace {
+
+TEST(ClosedLoop, SummaryExtremesAndZeroSetpointTimeMatchThePasses) {
+  ClosedLoopOptions o;
+  o.plant.blender = true;
+  o.instruments.ph_bias = {0.0, 0.0, 0.67};  // loses the step: Af < 0, the set point clipped to 0
+  double max = -1.0, min = 15.0, bmax = -1.0, bmin = 15.0, af_min = 1.0, zero_s = 0.0;
+  model::QBasicRandom rng(747.0);
+  const ClosedLoopSummary s = RunClosedLoop(o, rng, [&](const PassRecord& r) {
+    max = std::max(max, r.ph[2]);
+    min = std::min(min, r.ph[2]);
+    bmax = std::max(bmax, r.ph_blend);
+    bmin = std::min(bmin, r.ph_blend);
+    af_min = std::min(af_min, r.af_fict);
+    if (r.base_flow_sp_lpm == 0.0) zero_s += o.plant.dt_s;
+  });
+  EXPECT_EQ(s.ph_out_max, max);
+  EXPECT_EQ(s.ph_out_min, min);
+  EXPECT_EQ(s.blend_ph_max, bmax);
+  EXPECT_EQ(s.blend_ph_min, bmin);
+  EXPECT_EQ(s.af_fict_min, af_min);
+  EXPECT_LT(s.af_fict_min, 0.0);
+  EXPECT_EQ(s.time_setpoint_zero_s, zero_s);
+  EXPECT_GT(s.time_setpoint_zero_s, 0.0);
+  EXPECT_LT(s.blend_ph_max, s.ph_out_max);  // the blender damps the excursion (W89 6.4)
+  EXPECT_GT(s.blend_ph_min, s.ph_out_min);
+}
+
+TEST(ClosedLoop, WithoutABlenderItsExtremesAreNaN) {
+  model::QBasicRandom rng(747.0);
+  const ClosedLoopSummary s = RunClosedLoop(ClosedLoopOptions{}, rng);
+  EXPECT_TRUE(std::isnan(s.blend_ph_max));
+  EXPECT_TRUE(std::isnan(s.blend_ph_min));
+  EXPECT_GT(s.ph_out_max, 11.0);  // W89 6.2: near 12.3 after the 400 s upset
+  EXPECT_LT(s.ph_out_min, 5.2);   // near 4.5 after the 1200 s upset
+}
+
+// The bias's scope: with "control-law" the filtered readings AdaptPar fits carry no bias;
+// with "readings" (the default) they carry 0.6 of it after the first pass's filter.
+TEST(ClosedLoop, ControlLawBiasScopeLeavesTheFilteredReadingsUnbiased) {
+  auto first_pass = [](double bias, model::PhBiasScope scope) {
+    ClosedLoopOptions o;
+    o.duration_s = 0.4;  // one pass
+    o.instruments.ph_bias = {0.0, 0.0, bias};
+    o.instruments.ph_bias_scope = scope;
+    model::QBasicRandom rng(747.0);
+    PassRecord first;
+    RunClosedLoop(o, rng, [&first](const PassRecord& r) { first = r; });
+    return first;
+  };
+  const PassRecord none = first_pass(0.0, model::PhBiasScope::kReadings);
+  const PassRecord law = first_pass(0.67, model::PhBiasScope::kControlLaw);
+  const PassRecord all = first_pass(0.67, model::PhBiasScope::kReadings);
+  constexpr double kRoundTol = 1e-15;  // (x + b) - b rounds once
+  EXPECT_NEAR(law.ph_filtered[2], none.ph_filtered[2], kRoundTol * 8.0);
+  EXPECT_NEAR(all.ph_filtered[2] - none.ph_filtered[2], 0.6 * 0.67, 1e-12);
+  EXPECT_EQ(law.ph_measured[2], all.ph_measured[2]);  // the control law reads the bias either way
+  // A zero bias leaves every scope's run bit-identical.
+  const PassRecord zero_law = first_pass(0.0, model::PhBiasScope::kControlLaw);
+  EXPECT_EQ(zero_law.ph_filtered, none.ph_filtered);
 }
 
 }  // namespace
