@@ -165,8 +165,10 @@ std::optional<LinearStart> SolveLinearStart(const Prepared& p) {
   if (!a.allFinite() || !y.allFinite()) return std::nullopt;
   const Eigen::Array2d scale = a.cwiseAbs().colwise().maxCoeff().transpose().array();
   if (!(scale(0) > 0.0) || !(scale(1) > 0.0)) return std::nullopt;
-  const Eigen::MatrixX2d as = a * scale.inverse().matrix().asDiagonal();
-  const Eigen::JacobiSVD<Eigen::MatrixX2d> svd(as, Eigen::ComputeThinU | Eigen::ComputeThinV);
+  // A dynamic column count: Eigen's thin U and V need one (with MatrixX2d they assert in a
+  // build with assertions on, such as Debug).
+  const Eigen::MatrixXd as = a * scale.inverse().matrix().asDiagonal();
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(as, Eigen::ComputeThinU | Eigen::ComputeThinV);
   const Eigen::Vector2d sv = svd.singularValues();
   if (!(sv(1) >= kStartSingularRatio * sv(0))) return std::nullopt;
   const Eigen::Vector2d zs = svd.solve(y);
