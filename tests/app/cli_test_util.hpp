@@ -88,6 +88,45 @@ inline std::vector<std::string> SplitLines(const std::string& text) {
   return lines;
 }
 
+//! A CSV read back as text: its header and its rows of cells (no quoting: pmbc writes none
+//! in the files the tests read).
+struct CsvText {
+  std::vector<std::string> header;
+  std::vector<std::vector<std::string>> rows;
+  //! The index of the column `name`; a test failure (and 0) when there is none.
+  [[nodiscard]] std::size_t Col(const std::string& name) const {
+    for (std::size_t i = 0; i < header.size(); ++i) {
+      if (header[i] == name) return i;
+    }
+    ADD_FAILURE() << "no column " << name;
+    return 0;
+  }
+};
+
+//! The cells of one CSV line, split at every comma (an empty last cell counts).
+inline std::vector<std::string> Cells(const std::string& line) {
+  std::vector<std::string> cells;
+  std::size_t start = 0;
+  for (;;) {
+    const std::size_t comma = line.find(',', start);
+    cells.push_back(
+        line.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return cells;
+}
+
+//! The CSV file at `path`, header first; empty when the file is empty or missing.
+inline CsvText ReadCsvText(const std::filesystem::path& path) {
+  CsvText t;
+  const std::vector<std::string> lines = SplitLines(ReadText(path));
+  if (lines.empty()) return t;
+  t.header = Cells(lines[0]);
+  for (std::size_t i = 1; i < lines.size(); ++i) t.rows.push_back(Cells(lines[i]));
+  return t;
+}
+
 //! Runs `pmbc <args>` in dir.work() through the shell; `args` is pasted into the command
 //! line as it is (quote it yourself).
 inline RunResult RunPmbc(const ScratchDir& dir, const std::string& args) {

@@ -15,41 +15,6 @@
 namespace pmbc::app::cli_test {
 namespace {
 
-// A CSV read back: header and rows of cells.
-struct Table {
-  std::vector<std::string> header;
-  std::vector<std::vector<std::string>> rows;
-  std::size_t Col(const std::string& name) const {
-    for (std::size_t i = 0; i < header.size(); ++i) {
-      if (header[i] == name) return i;
-    }
-    ADD_FAILURE() << "no column " << name;
-    return 0;
-  }
-};
-
-std::vector<std::string> Cells(const std::string& line) {
-  std::vector<std::string> cells;
-  std::size_t start = 0;
-  for (;;) {
-    const std::size_t comma = line.find(',', start);
-    cells.push_back(
-        line.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
-    if (comma == std::string::npos) break;
-    start = comma + 1;
-  }
-  return cells;
-}
-
-Table ReadTable(const std::filesystem::path& p) {
-  Table t;
-  const std::vector<std::string> lines = SplitLines(ReadText(p));
-  if (lines.empty()) return t;
-  t.header = Cells(lines[0]);
-  for (std::size_t i = 1; i < lines.size(); ++i) t.rows.push_back(Cells(lines[i]));
-  return t;
-}
-
 // A titration of one weak acid (0.05 mol/L, dG 5000 cal/mol) without dilution, as a point
 // log: pmbc titrate's output relabelled.
 std::string PointLog(const ScratchDir& dir,
@@ -61,7 +26,7 @@ std::string PointLog(const ScratchDir& dir,
                                   base_min + " --base-max " + base_max + " --points " +
                                   std::to_string(points) + " --out t.csv");
   EXPECT_EQ(r.exit_code, 0) << r.err;
-  const Table t = ReadTable(dir / "t.csv");
+  const CsvText t = ReadCsvText(dir / "t.csv");
   std::string log = "point,ph,base_mol_per_l,temperature_k,time_s\n";
   for (std::size_t i = 0; i < t.rows.size(); ++i) {
     log += "out," + t.rows[i][1] + "," + t.rows[i][0] + ",298," + std::to_string(i) + "\n";
@@ -88,7 +53,7 @@ TEST_P(RecoversTheControllersFit, AtEveryInstantWhereItRan) {
       dir, "estimate --in run.csv --out est.csv --by-time --adapted-only " + c.estimate_flags);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_TRUE(Contains(r.out, "pmbc run CSV"));
-  const Table t = ReadTable(dir / "est.csv");
+  const CsvText t = ReadCsvText(dir / "est.csv");
   ASSERT_GT(t.rows.size(), 50u);
   int compared = 0;
   for (const auto& row : t.rows) {
@@ -116,7 +81,7 @@ INSTANTIATE_TEST_SUITE_P(
 TEST(EstimateCli, AWindowOfOnePassIsThatPassesFit) {
   ScratchDir dir;
   ASSERT_EQ(RunPmbc(dir, "run --duration 60 --out run.csv --estimator ceres").exit_code, 0);
-  const Table run = ReadTable(dir / "run.csv");
+  const CsvText run = ReadCsvText(dir / "run.csv");
   std::string time;
   std::string af;
   for (const auto& row : run.rows) {
@@ -131,7 +96,7 @@ TEST(EstimateCli, AWindowOfOnePassIsThatPassesFit) {
       dir,
       "estimate --in run.csv --out est.csv --residual inverted --from " + time + " --to " + time);
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  const Table t = ReadTable(dir / "est.csv");
+  const CsvText t = ReadCsvText(dir / "est.csv");
   ASSERT_EQ(t.rows.size(), 1u);
   EXPECT_EQ(t.rows[0][t.Col("readings")], "3");
   EXPECT_EQ(t.rows[0][t.Col("af_mol_per_l")], af);
@@ -146,7 +111,7 @@ TEST(EstimateCli, PointLogGivesTheAcidWithStandardErrorsAndTheCurve) {
       "estimate --in log.csv --out est.csv --curve curve.csv --dilution none --curve-points 11");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_TRUE(Contains(r.out, "13 readings in 1 fit"));
-  const Table t = ReadTable(dir / "est.csv");
+  const CsvText t = ReadCsvText(dir / "est.csv");
   ASSERT_EQ(t.rows.size(), 1u);
   const auto& row = t.rows[0];
   EXPECT_EQ(row[t.Col("result")], "estimate");
@@ -157,7 +122,7 @@ TEST(EstimateCli, PointLogGivesTheAcidWithStandardErrorsAndTheCurve) {
   EXPECT_GT(std::stod(row[t.Col("dgf_profile_hi")]), 5000.0);
   EXPECT_EQ(row[t.Col("from_s")], "0");
   EXPECT_EQ(row[t.Col("to_s")], "12");
-  const Table curve = ReadTable(dir / "curve.csv");
+  const CsvText curve = ReadCsvText(dir / "curve.csv");
   ASSERT_EQ(curve.rows.size(), 11u);
   EXPECT_EQ(curve.header[4], "ph");
   EXPECT_NEAR(std::stod(curve.rows[0][4]), 2.49838, 1e-4);  // the acid alone
@@ -166,10 +131,10 @@ TEST(EstimateCli, PointLogGivesTheAcidWithStandardErrorsAndTheCurve) {
   const RunResult w =
       RunPmbc(dir, "estimate --in log.csv --out w.csv --dilution none --from 2 --to 9");
   ASSERT_EQ(w.exit_code, 0) << w.err;
-  EXPECT_EQ(ReadTable(dir / "w.csv").rows[0][2], "8");
+  EXPECT_EQ(ReadCsvText(dir / "w.csv").rows[0][2], "8");
   const RunResult b = RunPmbc(dir, "estimate --in log.csv --out b.csv --dilution none --by-time");
   ASSERT_EQ(b.exit_code, 0) << b.err;
-  EXPECT_EQ(ReadTable(dir / "b.csv").rows.size(), 13u);
+  EXPECT_EQ(ReadCsvText(dir / "b.csv").rows.size(), 13u);
   EXPECT_TRUE(Contains(b.out, "0 estimates, 13 not identifiable"));
 }
 
@@ -180,7 +145,7 @@ TEST(EstimateCli, ReadingsOnOnePlateauAreNotIdentifiableNotANumber) {
     const RunResult r = RunPmbc(dir, "estimate --in log.csv --out est.csv --dilution none");
     ASSERT_EQ(r.exit_code, 0) << r.err;
     EXPECT_TRUE(Contains(r.out, "not identifiable")) << lo;
-    const Table t = ReadTable(dir / "est.csv");
+    const CsvText t = ReadCsvText(dir / "est.csv");
     ASSERT_EQ(t.rows.size(), 1u);
     EXPECT_EQ(t.rows[0][t.Col("result")], "not_identifiable");
     EXPECT_EQ(t.rows[0][t.Col("af_mol_per_l")], "");

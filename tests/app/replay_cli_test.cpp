@@ -1,88 +1,42 @@
 // `pmbc run --record-inputs` and `pmbc replay`, through the binary: the round trip, the
 // states CSV's shape, and every bad input (exit 2, a message naming the place, no file).
-#include <unistd.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <map>
-#include <sstream>
 #include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
 
+#include "cli_test_util.hpp"
+
+namespace pmbc::app::cli_test {
 namespace {
 
 namespace fs = std::filesystem;
 
-// A fresh folder per test, removed at the end.
+// A fresh scratch folder per test (cli_test_util.hpp), removed at the end.
 class ReplayCli : public ::testing::Test {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           ("pmbc_replay_cli_" + std::to_string(::getpid()) + "_" + info->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
   std::string Path(const std::string& name) const { return (dir_ / name).string(); }
 
   // Runs `pmbc <args>`; returns the exit code; stderr in err_.
   int Pmbc(const std::string& args) {
-    const std::string err = Path("stderr.txt");
-    const std::string cmd = std::string(PMBC_EXE) + " " + args + " >/dev/null 2>" + err;
-    const int status = std::system(cmd.c_str());
-    std::ifstream in(err);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    err_ = ss.str();
-    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    const RunResult r = RunPmbc(dir_, args);
+    err_ = r.err;
+    return r.exit_code;
   }
 
-  void Write(const std::string& name, const std::string& text) {
-    std::ofstream(Path(name), std::ios::binary) << text;
-  }
+  void Write(const std::string& name, const std::string& text) { WriteText(dir_ / name, text); }
 
-  fs::path dir_;
+  ScratchDir dir_;
   std::string err_;
 };
 
-struct Csv {
-  std::vector<std::string> header;
-  std::vector<std::vector<std::string>> rows;
-  std::size_t Col(const std::string& name) const {
-    for (std::size_t i = 0; i < header.size(); ++i) {
-      if (header[i] == name) return i;
-    }
-    ADD_FAILURE() << "no column " << name;
-    return 0;
-  }
-};
-
-std::vector<std::string> SplitLine(const std::string& line) {
-  std::vector<std::string> f;
-  std::stringstream ss(line);
-  std::string cell;
-  while (std::getline(ss, cell, ',')) f.push_back(cell);
-  return f;
-}
-
-Csv ReadCsv(const std::string& path) {
-  std::ifstream in(path);
-  Csv csv;
-  std::string line;
-  if (std::getline(in, line)) csv.header = SplitLine(line);
-  while (std::getline(in, line)) csv.rows.push_back(SplitLine(line));
-  return csv;
-}
-
 // The largest |a - b| of a column present in both files, row by row [column's unit].
-double MaxColumnDiff(const Csv& a, const Csv& b, const std::string& col) {
+double MaxColumnDiff(const CsvText& a, const CsvText& b, const std::string& col) {
   const std::size_t ia = a.Col(col), ib = b.Col(col);
   double worst = 0.0;
   for (std::size_t r = 0; r < a.rows.size() && r < b.rows.size(); ++r) {
@@ -101,8 +55,8 @@ TEST_F(ReplayCli, ExactRunReplayedThroughTheExactEngineGivesBackItsPh) {
             0)
       << err_;
   ASSERT_EQ(Pmbc("replay " + Path("in.csv") + " --engine exact --out " + Path("st.csv")), 0) << err_;
-  const Csv run = ReadCsv(Path("run.csv"));
-  const Csv st = ReadCsv(Path("st.csv"));
+  const CsvText run = ReadCsvText(Path("run.csv"));
+  const CsvText st = ReadCsvText(Path("st.csv"));
   ASSERT_EQ(run.rows.size(), 8999u);
   ASSERT_EQ(st.rows.size(), run.rows.size());
   for (const char* col : {"ph_in", "ph_mid", "ph_out", "t_mid_k", "t_out_k"}) {
@@ -121,8 +75,8 @@ TEST_F(ReplayCli, ThesisRunReplayedThroughTheThesisEngineGivesBackItsPh) {
       << err_;
   ASSERT_EQ(Pmbc("replay " + Path("in.csv") + " --engine thesis --out " + Path("st.csv")), 0)
       << err_;
-  const Csv run = ReadCsv(Path("run.csv"));
-  const Csv st = ReadCsv(Path("st.csv"));
+  const CsvText run = ReadCsvText(Path("run.csv"));
+  const CsvText st = ReadCsvText(Path("st.csv"));
   ASSERT_EQ(st.rows.size(), run.rows.size());
   for (const char* col : {"ph_in", "ph_mid", "ph_out"}) {
     EXPECT_EQ(MaxColumnDiff(run, st, col), 0.0) << col;
@@ -132,7 +86,7 @@ TEST_F(ReplayCli, ThesisRunReplayedThroughTheThesisEngineGivesBackItsPh) {
 TEST_F(ReplayCli, StatesCsvHasTheRunCsvsTimeAndColumnNamesAndNoInitialRow) {
   ASSERT_EQ(Pmbc("run --duration 10 --record-inputs " + Path("in.csv")), 0) << err_;
   ASSERT_EQ(Pmbc("replay " + Path("in.csv") + " --engine exact --out " + Path("st.csv")), 0) << err_;
-  const Csv st = ReadCsv(Path("st.csv"));
+  const CsvText st = ReadCsvText(Path("st.csv"));
   const std::vector<std::string> expected = {
       "time_s",         "ph_in",         "ph_mid",        "ph_out",         "weak_acid_mid",
       "strong_acid_mid", "salt_mid",     "base_mid",      "t_mid_k",        "weak_acid_out",
@@ -153,8 +107,8 @@ TEST_F(ReplayCli, EveryScenarioRunsAndReplaysWithTheExactEngine) {
     ASSERT_EQ(Pmbc("replay " + Path(s + "_in.csv") + " --engine exact --out " + Path(s + "_st.csv")),
               0)
         << s << ": " << err_;
-    const Csv run = ReadCsv(Path(s + ".csv"));
-    const Csv st = ReadCsv(Path(s + "_st.csv"));
+    const CsvText run = ReadCsvText(Path(s + ".csv"));
+    const CsvText st = ReadCsvText(Path(s + "_st.csv"));
     ASSERT_EQ(st.rows.size(), run.rows.size()) << s;
     EXPECT_LE(MaxColumnDiff(run, st, "ph_out"), kRoundTripPhTol) << s;
   }
@@ -168,8 +122,8 @@ TEST_F(ReplayCli, SubstepsBringTheThesisEngineCloserToTheExactEngine) {
                  Path("t100.csv")),
             0)
       << err_;
-  const Csv ex = ReadCsv(Path("ex.csv")), t1 = ReadCsv(Path("t1.csv")),
-            t100 = ReadCsv(Path("t100.csv"));
+  const CsvText ex = ReadCsvText(Path("ex.csv")), t1 = ReadCsvText(Path("t1.csv")),
+            t100 = ReadCsvText(Path("t100.csv"));
   // First order: 100 substeps cut the invariants' error about 100-fold; at least 30.
   constexpr double kMinImprovement = 30.0;
   for (const char* col : {"weak_acid_out", "base_out", "base_mid"}) {
@@ -188,7 +142,7 @@ constexpr const char* kRow1 = "0.2,2,0.666,0.444,0.05,0.0055,0.005,5000,298\n";
 TEST_F(ReplayCli, AMinimalHandWrittenFileReplaysWithTheThesisPlant) {
   Write("in.csv", std::string(kHeader) + kRow0 + kRow1);
   ASSERT_EQ(Pmbc("replay " + Path("in.csv") + " --engine exact --out " + Path("st.csv")), 0) << err_;
-  EXPECT_EQ(ReadCsv(Path("st.csv")).rows.size(), 2u);
+  EXPECT_EQ(ReadCsvText(Path("st.csv")).rows.size(), 2u);
 }
 
 struct BadCase {
@@ -256,3 +210,4 @@ TEST_F(ReplayCli, BadFlagsAndPathsExitTwoAndWriteNothing) {
 }
 
 }  // namespace
+}  // namespace pmbc::app::cli_test

@@ -14,6 +14,7 @@
 #include "control/closed_loop.hpp"
 #include "estimation/estimator_ceres.hpp"
 #include "estimation/estimator_thesis.hpp"
+#include "closed_loop_test_util.hpp"
 #include "model/random.hpp"
 
 namespace pmbc::control {
@@ -27,43 +28,9 @@ ClosedLoopOptions CeresOptions(estimation::ResidualKind residual) {
   return o;
 }
 
-struct Trace {
-  std::vector<double> time, ph_out, af, dgf;
-  std::vector<bool> adapted;
-  ClosedLoopSummary summary;
-};
-
-Trace RunLoop(std::int64_t seed, const ClosedLoopOptions& o) {
-  model::QBasicRandom rng(static_cast<double>(seed));
-  Trace t;
-  t.summary = RunClosedLoop(o, rng, [&t](const PassRecord& r) {
-    t.time.push_back(r.time_s);
-    t.ph_out.push_back(r.ph[2]);
-    t.af.push_back(r.af_fict);
-    t.dgf.push_back(r.dg_fict);
-    t.adapted.push_back(r.adapted);
-  });
-  return t;
-}
-
-// First time in [from, before) at which the true effluent enters 7 +- 0.5 and stays there
-// for 30 s (the criterion of closed_loop_test.cpp); nullopt if none.
-std::optional<double> RegainedAt(const Trace& t, double from, double before) {
-  constexpr double kBand = 0.5;  // [pH] section 6.2's "control is regained"
-  constexpr double kHold_s = 30.0;
-  for (std::size_t i = 0; i < t.time.size(); ++i) {
-    if (t.time[i] < from || t.time[i] >= before) continue;
-    bool held = true;
-    for (std::size_t j = i; j < t.time.size() && t.time[j] < t.time[i] + kHold_s; ++j) {
-      if (std::abs(t.ph_out[j] - 7.0) > kBand) {
-        held = false;
-        break;
-      }
-    }
-    if (held) return t.time[i];
-  }
-  return std::nullopt;
-}
+using closed_loop_test::RegainedAt;
+using closed_loop_test::RunTrace;
+using closed_loop_test::Trace;
 
 struct StoryCase {
   std::int64_t seed;
@@ -79,7 +46,7 @@ class CeresStepStory : public ::testing::TestWithParam<StoryCase> {};
 
 TEST_P(CeresStepStory, UpsetsAt400sAnd1200sAreRegainedAsWithTheThesisEstimator) {
   const StoryCase c = GetParam();
-  const Trace t = RunLoop(c.seed, CeresOptions(c.residual));
+  const Trace t = RunTrace(c.seed, CeresOptions(c.residual));
   ASSERT_EQ(t.time.size(), 8999u);
   double peak = 0.0, peak_time = 0.0, low = 14.0, low_time = 0.0;
   for (std::size_t i = 0; i < t.time.size(); ++i) {
@@ -119,7 +86,7 @@ INSTANTIATE_TEST_SUITE_P(
                       StoryCase{3117, estimation::ResidualKind::kPh}));
 
 TEST(CeresClosedLoop, FitCountsAddUpToTheParameterizations) {
-  const Trace t = RunLoop(747, CeresOptions(estimation::ResidualKind::kInvertedEquilibrium));
+  const Trace t = RunTrace(747, CeresOptions(estimation::ResidualKind::kInvertedEquilibrium));
   const auto adapted = std::count(t.adapted.begin(), t.adapted.end(), true);
   const FitCounts& f = t.summary.fits;
   EXPECT_EQ(f.Total(), adapted);
@@ -128,7 +95,7 @@ TEST(CeresClosedLoop, FitCountsAddUpToTheParameterizations) {
 }
 
 TEST(CeresClosedLoop, ThesisEstimatorCountsItsOwnOutcomes) {
-  const Trace t = RunLoop(137, ClosedLoopOptions{});
+  const Trace t = RunTrace(137, ClosedLoopOptions{});
   const FitCounts& f = t.summary.fits;
   EXPECT_EQ(f.Total(), t.summary.adaptpar_calls);
   EXPECT_EQ(f.failed, t.summary.adaptpar_not_converged);
@@ -140,7 +107,7 @@ TEST(CeresClosedLoop, FitsThatEndOnABoundKeepThePreviousModel) {
   // and the model stays at the listing's start (afic, gfic) for the whole run.
   ClosedLoopOptions o = CeresOptions(estimation::ResidualKind::kInvertedEquilibrium);
   o.controller.ceres.bounds.af_max = 0.01;  // [mol/L]
-  const Trace t = RunLoop(747, o);
+  const Trace t = RunTrace(747, o);
   const FitCounts& f = t.summary.fits;
   EXPECT_GT(f.Total(), 0);
   EXPECT_EQ(f.converged, 0);
@@ -154,8 +121,8 @@ TEST(CeresClosedLoop, FitsThatEndOnABoundKeepThePreviousModel) {
 TEST(CeresClosedLoop, RunsQuietlyAndDeterministically) {
   const ClosedLoopOptions o = CeresOptions(estimation::ResidualKind::kPh);
   testing::internal::CaptureStderr();
-  const Trace a = RunLoop(274, o);
-  const Trace b = RunLoop(274, o);
+  const Trace a = RunTrace(274, o);
+  const Trace b = RunTrace(274, o);
   EXPECT_EQ(testing::internal::GetCapturedStderr(), "");
   EXPECT_EQ(a.af, b.af);
   EXPECT_EQ(a.dgf, b.dgf);

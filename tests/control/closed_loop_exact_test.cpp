@@ -9,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include "closed_loop_test_util.hpp"
 #include "control/closed_loop.hpp"
 #include "model/influent.hpp"
 #include "model/random.hpp"
@@ -16,11 +17,7 @@
 namespace pmbc::control {
 namespace {
 
-ClosedLoopSummary RunLoop(std::int64_t seed, model::EngineKind engine, ClosedLoopOptions o = {}) {
-  o.engine = engine;
-  model::QBasicRandom rng(static_cast<double>(seed));
-  return RunClosedLoop(o, rng);
-}
+using closed_loop_test::RunSummary;
 
 class ExactStep : public ::testing::TestWithParam<std::int64_t> {};
 
@@ -30,7 +27,7 @@ TEST_P(ExactStep, RunsToTheEndWithASaneIaeAndEveryPhSolveConverged) {
   constexpr double kIaeMin = 200.0, kIaeMax = 1500.0;  // [pH s]
   // Warm-started safeguarded Newton: about 3.5 iterations per solve in the step scenario.
   constexpr double kMaxIterationsPerSolve = 6.0;
-  const ClosedLoopSummary s = RunLoop(GetParam(), model::EngineKind::kExact);
+  const ClosedLoopSummary s = RunSummary(GetParam(), model::EngineKind::kExact);
   std::cout << "exact engine, step, seed " << GetParam() << ": IAE " << s.iae << ", true IAE "
             << s.iae_true << ", " << s.parameterization_episodes << " episodes\n";
   EXPECT_EQ(s.passes, 8999);
@@ -51,8 +48,8 @@ TEST(ExactClosedLoop, MeanIaeOverTheThesisSeedsIsWithinAQuarterOfTheThesisEngine
   constexpr double kLevelTol = 0.25;
   double thesis = 0.0, exact = 0.0;
   for (std::int64_t seed : {747, 137, 274, 3117}) {
-    thesis += RunLoop(seed, model::EngineKind::kThesis).iae / 4.0;
-    exact += RunLoop(seed, model::EngineKind::kExact).iae / 4.0;
+    thesis += RunSummary(seed, model::EngineKind::kThesis).iae / 4.0;
+    exact += RunSummary(seed, model::EngineKind::kExact).iae / 4.0;
   }
   std::cout << "mean IAE: thesis " << thesis << ", exact " << exact << "\n";
   EXPECT_NEAR(exact / thesis, 1.0, kLevelTol);
@@ -70,7 +67,7 @@ TEST(ExactClosedLoop, EveryScenarioRunsToTheEnd) {
   computed.controller.split.mode = SplitMode::kComputed;
   for (const Case& c : {Case{"regulatory", regulatory}, Case{"ramp", ramp},
                         Case{"step + blender", blender}, Case{"step, computed split", computed}}) {
-    const ClosedLoopSummary s = RunLoop(747, model::EngineKind::kExact, c.options);
+    const ClosedLoopSummary s = RunSummary(747, model::EngineKind::kExact, c.options);
     std::cout << "exact engine, " << c.name << ", seed 747: IAE " << s.iae << "\n";
     EXPECT_EQ(s.passes, 8999) << c.name;
     EXPECT_TRUE(std::isfinite(s.iae)) << c.name;
@@ -83,7 +80,7 @@ TEST(ExactClosedLoop, EveryScenarioRunsToTheEnd) {
 
 TEST(ExactClosedLoop, ThesisEngineRunIsUnchangedByTheExactEnginesArrival) {
   // The thesis engine's step run, seed 747, as before issue 5 (IAE printed 593.3).
-  const ClosedLoopSummary s = RunLoop(747, model::EngineKind::kThesis);
+  const ClosedLoopSummary s = RunSummary(747, model::EngineKind::kThesis);
   EXPECT_NEAR(s.iae, 593.3, 0.05);
 }
 

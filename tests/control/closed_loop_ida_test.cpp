@@ -9,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include "closed_loop_test_util.hpp"
 #include "control/closed_loop.hpp"
 #include "model/influent.hpp"
 #include "model/random.hpp"
@@ -16,11 +17,7 @@
 namespace pmbc::control {
 namespace {
 
-ClosedLoopSummary RunLoop(std::int64_t seed, model::EngineKind engine, ClosedLoopOptions o = {}) {
-  o.engine = engine;
-  model::QBasicRandom rng(static_cast<double>(seed));
-  return RunClosedLoop(o, rng);
-}
+using closed_loop_test::RunSummary;
 
 TEST(IdaClosedLoop, StepScenarioRunsToTheEndOverTheThesisSeedsLikeTheExactEngine) {
   // A sanity range per seed (a lost loop gives several thousand) and the mean within a
@@ -30,8 +27,8 @@ TEST(IdaClosedLoop, StepScenarioRunsToTheEndOverTheThesisSeedsLikeTheExactEngine
   constexpr double kLevelTol = 0.25;
   double ida = 0.0, exact = 0.0;
   for (std::int64_t seed : {747, 137, 274, 3117}) {
-    const ClosedLoopSummary s = RunLoop(seed, model::EngineKind::kIda);
-    const ClosedLoopSummary e = RunLoop(seed, model::EngineKind::kExact);
+    const ClosedLoopSummary s = RunSummary(seed, model::EngineKind::kIda);
+    const ClosedLoopSummary e = RunSummary(seed, model::EngineKind::kExact);
     std::cout << "ida engine, step, seed " << seed << ": IAE " << s.iae << " (exact " << e.iae
               << "), " << s.parameterization_episodes << " episodes, " << s.engine.ida_steps
               << " IDA steps\n";
@@ -64,7 +61,7 @@ TEST(IdaClosedLoop, EveryScenarioRunsToTheEnd) {
   for (const Case& c : {Case{"regulatory", regulatory}, Case{"ramp", ramp},
                         Case{"step + blender", blender}, Case{"step, computed split", computed},
                         Case{"step, PI", pi}, Case{"step, set point 5", setpoint5}}) {
-    const ClosedLoopSummary s = RunLoop(747, model::EngineKind::kIda, c.options);
+    const ClosedLoopSummary s = RunSummary(747, model::EngineKind::kIda, c.options);
     std::cout << "ida engine, " << c.name << ", seed 747: IAE " << s.iae << "\n";
     EXPECT_EQ(s.passes, 8999) << c.name;
     EXPECT_TRUE(std::isfinite(s.iae)) << c.name;

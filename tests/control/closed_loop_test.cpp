@@ -11,49 +11,20 @@
 
 #include <gtest/gtest.h>
 
+#include "closed_loop_test_util.hpp"
 #include "model/random.hpp"
 
 namespace pmbc::control {
 namespace {
 
-struct Trace {
-  std::vector<double> time, ph_out;
-  ClosedLoopSummary summary;
-};
-
-Trace RunStep(std::int64_t seed, const ClosedLoopOptions& o = {}) {
-  model::QBasicRandom rng(static_cast<double>(seed));
-  Trace t;
-  t.summary = RunClosedLoop(o, rng, [&t](const PassRecord& r) {
-    t.time.push_back(r.time_s);
-    t.ph_out.push_back(r.ph[2]);
-  });
-  return t;
-}
-
-// First time in [from, before) at which the true effluent enters 7 +- 0.5 and stays there
-// for 30 s; nullopt if none.
-std::optional<double> RegainedAt(const Trace& t, double from, double before) {
-  constexpr double kBand = 0.5;    // [pH] section 6.2's "control is regained"
-  constexpr double kHold_s = 30.0;
-  for (std::size_t i = 0; i < t.time.size(); ++i) {
-    if (t.time[i] < from || t.time[i] >= before) continue;
-    bool held = true;
-    for (std::size_t j = i; j < t.time.size() && t.time[j] < t.time[i] + kHold_s; ++j) {
-      if (std::abs(t.ph_out[j] - 7.0) > kBand) {
-        held = false;
-        break;
-      }
-    }
-    if (held) return t.time[i];
-  }
-  return std::nullopt;
-}
+using closed_loop_test::RegainedAt;
+using closed_loop_test::RunTrace;
+using closed_loop_test::Trace;
 
 class StepStory : public ::testing::TestWithParam<std::int64_t> {};
 
 TEST_P(StepStory, EffluentRisesAbove11After400sAndIsRegainedBefore600s) {
-  const Trace t = RunStep(GetParam());
+  const Trace t = RunTrace(GetParam());
   ASSERT_EQ(t.time.size(), 8999u);
   double peak = 0.0, peak_time = 0.0;
   for (std::size_t i = 0; i < t.time.size(); ++i) {
@@ -68,7 +39,7 @@ TEST_P(StepStory, EffluentRisesAbove11After400sAndIsRegainedBefore600s) {
 }
 
 TEST_P(StepStory, EffluentFallsBelow5p2After1200sAndIsRegainedBefore1450s) {
-  const Trace t = RunStep(GetParam());
+  const Trace t = RunTrace(GetParam());
   double low = 14.0, low_time = 0.0;
   for (std::size_t i = 0; i < t.time.size(); ++i) {
     if (t.time[i] >= 1200.0 && t.time[i] <= 1450.0 && t.ph_out[i] < low) {
@@ -88,7 +59,7 @@ TEST(ClosedLoop, MeanIaeOverTheThesisSeedsIsNearTable64) {
   constexpr double kLevelTol = 0.25;      // level only: the thesis's random stream is unknown
   double sum = 0.0;
   for (std::int64_t seed : {137, 747, 274, 3117}) {
-    const double iae = RunStep(seed).summary.iae;
+    const double iae = RunTrace(seed).summary.iae;
     std::cout << "seed " << seed << ": IAE " << iae << "\n";
     sum += iae;
   }
