@@ -1,15 +1,13 @@
 #include "inputs_csv.hpp"
 
 #include <array>
-#include <charconv>
 #include <cmath>
 #include <cstddef>
 #include <optional>
-#include <sstream>
-#include <string_view>
 
 #include "atomic_file.hpp"
 #include "cli_error.hpp"
+#include "csv.hpp"
 
 namespace pmbc::app {
 namespace {
@@ -41,33 +39,6 @@ constexpr std::array<const char*, kColumnCount> kNames = {
     "weak_acid_in",     "strong_acid_in", "salt_in",         "dg_in",
     "t_in_k",           "dt_s",           "mixer_volume_l",  "base_concentration",
     "base_temperature_k", "blender",      "blender_volume_l"};
-
-// Where a message points.
-std::string At(const std::string& file, std::size_t line, std::size_t col) {
-  return file + ":" + std::to_string(line) + ":" + std::to_string(col) + ": ";
-}
-
-// The fields of one line, split at commas (no quoting: every field is a number or a name).
-std::vector<std::string_view> Split(std::string_view line) {
-  std::vector<std::string_view> f;
-  std::size_t pos = 0;
-  while (true) {
-    const std::size_t comma = line.find(',', pos);
-    if (comma == std::string_view::npos) {
-      f.push_back(line.substr(pos));
-      return f;
-    }
-    f.push_back(line.substr(pos, comma - pos));
-    pos = comma + 1;
-  }
-}
-
-// The 1-based character column where field `index` of `line` starts.
-std::size_t FieldColumn(const std::vector<std::string_view>& fields, std::size_t index) {
-  std::size_t col = 1;
-  for (std::size_t i = 0; i < index; ++i) col += fields[i].size() + 1;
-  return col;
-}
 
 }  // namespace
 
@@ -105,81 +76,40 @@ std::string InputsCsvRow(const control::PassRecord& r, const model::PlantParams&
 }
 
 RecordedInputs ParseInputsCsv(const std::string& text, const std::string& file) {
-  // Lines, with their numbers; a final newline and a '\r' before each '\n' are accepted.
-  std::vector<std::string_view> lines;
-  {
-    std::string_view rest(text);
-    while (!rest.empty()) {
-      const std::size_t nl = rest.find('\n');
-      std::string_view line = rest.substr(0, nl);
-      if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
-      lines.push_back(line);
-      if (nl == std::string_view::npos) break;
-      rest.remove_prefix(nl + 1);
-    }
-  }
-  if (lines.empty() || lines[0].empty()) {
-    throw InputError(At(file, 1, 1) + "empty file; expected a header line: " +
-                     InputsCsvHeader().substr(0, InputsCsvHeader().size() - 1));
-  }
+  // The dialect, its line numbers and its number reading are app/csv.hpp's.
+  const CsvTable table = ParseCsv(text, file);
 
-  // The header: which field holds which column.
-  const std::vector<std::string_view> header = Split(lines[0]);
+  // The header: which cell holds which column.
   std::array<std::optional<std::size_t>, kColumnCount> where{};
-  for (std::size_t i = 0; i < header.size(); ++i) {
+  for (std::size_t i = 0; i < table.header.size(); ++i) {
     std::size_t c = 0;
-    while (c < kColumnCount && header[i] != kNames[c]) ++c;
+    while (c < kColumnCount && table.header[i] != kNames[c]) ++c;
     if (c == kColumnCount) {
-      throw InputError(At(file, 1, FieldColumn(header, i)) + "unknown column '" +
-                       std::string(header[i]) + "' (field " + std::to_string(i + 1) +
-                       "); the columns are listed in docs/cli.md");
+      throw InputError(CellLocation(file, table.header_line, table.header[i]) +
+                       ": unknown column (cell " + std::to_string(i + 1) +
+                       " of the header); the columns are listed in docs/cli.md");
     }
-    if (where[c]) {
-      throw InputError(At(file, 1, FieldColumn(header, i)) + "column '" + kNames[c] +
-                       "' appears twice");
-    }
-    where[c] = i;
+    where[c] = i;  // ParseCsv refuses a name that appears twice
   }
   for (std::size_t c = 0; c < kFirstPlantColumn; ++c) {
-    if (!where[c]) {
-      throw InputError(At(file, 1, 1) + "missing column '" + kNames[c] + "'");
-    }
+    if (!where[c]) (void)table.ColumnIndex(kNames[c]);  // throws: missing from the header
+  }
+  if (table.rows.empty()) {
+    throw InputError(file + " line " + std::to_string(table.header_line + 1) +
+                     ": no data rows after the header");
   }
 
   RecordedInputs out;
   std::array<double, kColumnCount> first{};
   std::size_t row = 0;
-  for (std::size_t ln = 1; ln < lines.size(); ++ln) {
-    const std::size_t line_no = ln + 1;
-    if (lines[ln].empty()) {
-      if (ln + 1 == lines.size()) break;  // the file's final newline
-      throw InputError(At(file, line_no, 1) + "empty line; every row needs " +
-                       std::to_string(header.size()) + " fields");
-    }
-    const std::vector<std::string_view> f = Split(lines[ln]);
-    if (f.size() != header.size()) {
-      throw InputError(At(file, line_no, 1) + std::to_string(f.size()) + " fields; the header has " +
-                       std::to_string(header.size()));
-    }
+  for (const CsvRow& r : table.rows) {
     std::array<double, kColumnCount> v{};
     for (std::size_t c = 0; c < kColumnCount; ++c) {
-      if (!where[c]) continue;
-      const std::size_t i = *where[c];
-      const std::string_view cell = f[i];
-      double x = 0.0;
-      const auto r = std::from_chars(cell.data(), cell.data() + cell.size(), x);
-      if (cell.empty() || r.ec != std::errc() || r.ptr != cell.data() + cell.size() ||
-          !std::isfinite(x)) {
-        throw InputError(At(file, line_no, FieldColumn(f, i)) + kNames[c] + " '" +
-                         std::string(cell) + "' is not a finite number");
-      }
-      v[c] = x;
+      if (where[c]) v[c] = table.Number(r, *where[c]);
     }
     auto fail = [&](std::size_t c, const std::string& what) {
-      std::ostringstream os;
-      os << At(file, line_no, FieldColumn(f, *where[c])) << kNames[c] << " " << FormatDouble(v[c])
-         << " " << what;
-      throw InputError(os.str());
+      throw InputError(CellLocation(file, r.line, kNames[c]) + ": " + FormatDouble(v[c]) + " " +
+                       what);
     };
     for (std::size_t c : {kAf, kBf1, kBf2}) {
       if (v[c] < 0.0) fail(c, "L/min must be >= 0");
@@ -239,9 +169,6 @@ RecordedInputs ParseInputsCsv(const std::string& text, const std::string& file) 
     out.time_s.push_back(v[kTime]);
     out.inputs.push_back(in);
     ++row;
-  }
-  if (out.inputs.empty()) {
-    throw InputError(At(file, 2, 1) + "no data rows after the header");
   }
   return out;
 }

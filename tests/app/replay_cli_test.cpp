@@ -132,7 +132,7 @@ TEST_F(ReplayCli, SubstepsBringTheThesisEngineCloserToTheExactEngine) {
 }
 
 // ----------------------------------------------------------------------------------------
-// Bad inputs: exit 2, one line naming file:line:column (or the flag), no output file.
+// Bad inputs: exit 2, one line naming the file, line and column (or the flag), no output file.
 
 constexpr const char* kHeader =
     "time_s,af_lpm,bf1_lpm,bf2_lpm,weak_acid_in,strong_acid_in,salt_in,dg_in,t_in_k\n";
@@ -140,7 +140,8 @@ constexpr const char* kRow0 = "0,2,0.666,0.444,0.05,0.0055,0.005,5000,298\n";
 constexpr const char* kRow1 = "0.2,2,0.666,0.444,0.05,0.0055,0.005,5000,298\n";
 
 TEST_F(ReplayCli, AMinimalHandWrittenFileReplaysWithTheThesisPlant) {
-  Write("in.csv", std::string(kHeader) + kRow0 + kRow1);
+  // The CSV dialect of docs/cli.md: spaces around cells, CRLF and blank lines are taken.
+  Write("in.csv", std::string(kHeader) + kRow0 + "\n" + " 0.2, 2,0.666,0.444,0.05,0.0055,0.005,5000,298\r\n");
   ASSERT_EQ(Pmbc("replay " + Path("in.csv") + " --engine exact --out " + Path("st.csv")), 0) << err_;
   EXPECT_EQ(ReadCsvText(Path("st.csv")).rows.size(), 2u);
 }
@@ -153,28 +154,28 @@ struct BadCase {
 
 TEST_F(ReplayCli, EveryBadInputsFileExitsTwoNamingTheLineAndColumnAndWritesNothing) {
   const std::vector<BadCase> cases = {
-      {"empty", "", "in.csv:1:1: empty file"},
-      {"unknown column", "time_s,af_lmp\n", "in.csv:1:8: unknown column 'af_lmp'"},
-      {"missing column", "time_s,af_lpm\n0,2\n", "missing column 'bf1_lpm'"},
-      {"no rows", kHeader, "in.csv:2:1: no data rows"},
+      {"empty", "", "in.csv: the file is empty"},
+      {"unknown column", "time_s,af_lmp\n", "in.csv line 1, column 'af_lmp': unknown column (cell 2 of the header)"},
+      {"missing column", "time_s,af_lpm\n0,2\n", "in.csv line 1, column 'bf1_lpm': missing from the header"},
+      {"no rows", kHeader, "in.csv line 2: no data rows"},
       {"bad number", std::string(kHeader) + kRow0 + "0.2,2,0.666,x,0.05,0.0055,0.005,5000,298\n",
-       "in.csv:3:13: bf2_lpm 'x' is not a finite number"},
+       "in.csv line 3, column 'bf2_lpm': \"x\" is not a number"},
       {"nan", std::string(kHeader) + "0,2,0.666,0.444,nan,0.0055,0.005,5000,298\n",
-       "in.csv:2:17: weak_acid_in 'nan' is not a finite number"},
+       "in.csv line 2, column 'weak_acid_in': \"nan\" is not a finite number"},
       {"negative flow", std::string(kHeader) + "0,-2,0.666,0.444,0.05,0.0055,0.005,5000,298\n",
-       "in.csv:2:3: af_lpm -2 L/min must be >= 0"},
-      {"field count", std::string(kHeader) + "0,2,0.666\n", "in.csv:2:1: 3 fields; the header has 9"},
+       "in.csv line 2, column 'af_lpm': -2 L/min must be >= 0"},
+      {"field count", std::string(kHeader) + "0,2,0.666\n", "in.csv line 2, column 'bf2_lpm': missing cell; the row has 3 cells"},
       {"time gap", std::string(kHeader) + kRow0 + "0.4,2,0.666,0.444,0.05,0.0055,0.005,5000,298\n",
-       "in.csv:3:1: time_s 0.4 s is not the first row's time plus 1 x dt_s"},
+       "in.csv line 3, column 'time_s': 0.4 s is not the first row's time plus 1 x dt_s"},
       {"plant changes",
        "time_s,af_lpm,bf1_lpm,bf2_lpm,weak_acid_in,strong_acid_in,salt_in,dg_in,t_in_k,"
        "mixer_volume_l\n0,2,0.666,0.444,0.05,0.0055,0.005,5000,298,0.02\n"
        "0.2,2,0.666,0.444,0.05,0.0055,0.005,5000,298,0.0221\n",
-       "in.csv:3:46: mixer_volume_l 0.0221 differs from the first row's 0.02"},
+       "in.csv line 3, column 'mixer_volume_l': 0.0221 differs from the first row's 0.02"},
       {"blender flag", std::string(kHeader).replace(std::string(kHeader).size() - 1, 1, ",blender\n") +
                            "0,2,0.666,0.444,0.05,0.0055,0.005,5000,298,2\n",
-       "in.csv:2:44: blender 2 must be 0 (no blender) or 1"},
-      {"blank line inside", std::string(kHeader) + kRow0 + "\n" + kRow1, "in.csv:3:1: empty line"},
+       "in.csv line 2, column 'blender': 2 must be 0 (no blender) or 1"},
+      {"repeated column", "time_s,af_lpm,time_s\n", "in.csv line 1, column 'time_s': the name appears twice"},
   };
   for (const BadCase& c : cases) {
     Write("in.csv", c.text);
