@@ -17,6 +17,7 @@ add_library(pmbc_model
   thesis_engine.cpp
   titration.cpp
   water.cpp
+  work_precision.cpp
 )
 target_include_directories(pmbc_model PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(pmbc_model PUBLIC Eigen3::Eigen SUNDIALS::ida SUNDIALS::nvecserial
