@@ -12,3 +12,6 @@ foreach(src ${accuracy_sources})
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE pmbc_control)
 endforeach()
+# The paired closed loops build their runs as `pmbc run` does (app/scenario.hpp) and use
+# app/stats.hpp for the intervals.
+target_link_libraries(accuracy_paired_engines PRIVATE pmbc_app)
