@@ -1,5 +1,6 @@
-// One 1800 s closed loop of the step scenario, base-case controller, thesis engine, no I/O.
-// Aim (issue 3): under 3 ms on the project's 2-core machine.
+// One 1800 s closed loop of the step scenario, base-case controller, no I/O: the thesis
+// engine (aim, issue 3: under 3 ms on the project's 2-core machine), and each engine
+// (BM_ClosedLoopStepEngine/0 thesis, /1 exact, /2 ida at its defaults).
 //   cmake --build build -j2 && build/benchmarks/bm_closed_loop
 #include <benchmark/benchmark.h>
 
@@ -38,6 +39,26 @@ void BM_ClosedLoopStepThesisComputedSplit(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_ClosedLoopStepThesisComputedSplit)->Unit(benchmark::kMillisecond);
+
+// range(0): 0 thesis, 1 exact, 2 ida (rtol 1e-7, pH in the error test).
+void BM_ClosedLoopStepEngine(benchmark::State& state) {
+  pmbc::control::ClosedLoopOptions options;
+  const pmbc::model::EngineKind kinds[] = {pmbc::model::EngineKind::kThesis,
+                                           pmbc::model::EngineKind::kExact,
+                                           pmbc::model::EngineKind::kIda};
+  options.engine = kinds[state.range(0)];
+  pmbc::control::ClosedLoopSummary s;
+  for (auto _ : state) {
+    pmbc::model::QBasicRandom rng(747.0);
+    s = pmbc::control::RunClosedLoop(options, rng);
+    const double& sink = s.iae;
+    benchmark::DoNotOptimize(sink);
+  }
+  state.counters["iae"] = s.iae;
+  state.counters["passes"] = s.passes;
+  state.SetLabel(pmbc::model::ToString(options.engine));
+}
+BENCHMARK(BM_ClosedLoopStepEngine)->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
