@@ -1,6 +1,7 @@
 # pmbc: the two entry points of the README's quick start, and a few helpers.
 #   make run   installs what is missing, builds, and runs the main job
 #   make test  installs what is missing, builds, and runs the whole test suite
+#   make bench regenerates benchmarks/RESULTS.md (accuracy and speed of the engines)
 BUILD_DIR ?= build
 JOBS ?= 2
 CMAKE_FLAGS ?=
@@ -24,9 +25,11 @@ run: build
 test: build
 	cd $(BUILD_DIR) && ctest --output-on-failure -j$(JOBS)
 
-bench: build
-	$(BUILD_DIR)/benchmarks/bm_closed_loop
-	$(BUILD_DIR)/benchmarks/bm_estimator
+# The accuracy and speed benchmarks: builds only their targets, runs the work-precision study,
+# the paired closed loops and the Google Benchmarks, and writes benchmarks/RESULTS.md with its
+# plots (benchmarks/img/) from their output (benchmarks/results/). See scripts/bench.sh.
+bench: deps $(BUILD_DIR)/CMakeCache.txt
+	@bash scripts/bench.sh $(BUILD_DIR) $(JOBS)
 
 # Fuzzing: each libFuzzer target for FUZZ_SECONDS (clang, ASan + UBSan). Inputs that crash
 # are written to tests/fuzz/regressions/<target>/, where the test suite replays them.
