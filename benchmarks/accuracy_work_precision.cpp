@@ -11,7 +11,8 @@
 //                   reproducible; the minimum over repetitions)
 //   order.csv       Euler's observed order: least-squares slopes of log error on log dt
 //   stability.csv   Euler's error at sample periods around its stability limit (deterministic)
-//   plant.csv       residence times of each mixer over each full input, and Euler's limit
+//   plant.csv       residence times of each mixer over each full input, Euler's limit and the
+//                   gain of the effluent's titration curve
 //   matched.csv     CPU time of Euler and IDA at matched max effluent-pH errors, and the
 //                   crossover (from the times: not reproducible)
 //
@@ -45,9 +46,12 @@
 #include <vector>
 
 #include "control/closed_loop.hpp"
+#include "model/equilibrium.hpp"
 #include "model/exact_mixer.hpp"
 #include "model/random.hpp"
 #include "model/replay.hpp"
+#include "model/water.hpp"
+#include "model/weak_acid.hpp"
 #include "model/work_precision.hpp"
 
 namespace {
@@ -428,15 +432,20 @@ void WriteMatched(std::ostream& os, const std::vector<Row>& rows, const std::vec
   }
 }
 
-// The residence times tau = 60 V / F_out of each mixer over each full input [s], and Euler's
-// stability limit 2 min tau over the input.
+// The residence times tau = 60 V / F_out of each mixer over each full input [s], Euler's
+// stability limit 2 min tau over the input, and the gain of the effluent's titration curve,
+// |dpH/d eps| at the exact engine's effluent of every sample [pH per mol/L]: with F the charge
+// balance of equilibrium.hpp, dh/d eps = -1 / (dF/dh), so [W89 Eqs 3.4.1-3.4.3]
+//   |dpH/d eps| = 1 / (ln 10 h dF/dh)
 void WritePlant(std::ostream& os, const std::vector<Case>& cases) {
   os << "input,passes,tau_mixer1_min_s,tau_mixer1_max_s,tau_mixer2_min_s,tau_mixer2_max_s,"
-        "euler_limit_min_s\n";
+        "euler_limit_min_s,gain_out_min,gain_out_median,gain_out_max\n";
   for (const Case& c : cases) {
     if (c.span != "full") continue;
     double t1lo = kNaN, t1hi = kNaN, t2lo = kNaN, t2hi = kNaN, lim = kNaN;
-    for (const model::MixerInputs& in : c.inputs) {
+    std::vector<double> gain;
+    for (std::size_t i = 0; i < c.inputs.size(); ++i) {
+      const model::MixerInputs& in = c.inputs[i];
       const double f1 = in.influent.flow_lpm + in.base_flow_1_lpm;
       const double f2 = f1 + in.base_flow_2_lpm;
       const double t1 = 60.0 * c.params.mixer_volume_l / f1,
@@ -446,9 +455,17 @@ void WritePlant(std::ostream& os, const std::vector<Case>& cases) {
       t2lo = std::fmin(t2lo, t2);
       t2hi = std::fmax(t2hi, t2);
       lim = std::fmin(lim, model::EulerStabilityLimit(in, c.params));
+      const model::MixerState& out = c.exact.passes[i].state.mixers[1];
+      const double ka = model::DissociationConstant(in.influent.dg_cal_per_mol, out.temperature_k);
+      const double kw = model::WaterIonProduct(out.temperature_k);
+      const double h = std::pow(10.0, -c.exact.passes[i].values.ph[2]);
+      gain.push_back(1.0 /
+                     (std::log(10.0) * h * model::ChargeBalanceSlope(out.composition, ka, kw, h)));
     }
+    std::sort(gain.begin(), gain.end());
     os << c.input << ',' << c.inputs.size() << ',' << G(t1lo) << ',' << G(t1hi) << ',' << G(t2lo)
-       << ',' << G(t2hi) << ',' << G(lim) << '\n';
+       << ',' << G(t2hi) << ',' << G(lim) << ',' << G(gain.front()) << ','
+       << G(gain[gain.size() / 2]) << ',' << G(gain.back()) << '\n';
   }
 }
 

@@ -307,6 +307,9 @@ def build(a):
     pl = {p["input"]: p for p in plant}
     tau_lo = min(num(p["tau_mixer2_min_s"]) for p in plant)
     tau_hi = max(num(p["tau_mixer1_max_s"]) for p in plant)
+    sl = pl["step_loop"]
+    gain_lo, gain_med, gain_hi = (num(sl["gain_out_min"]), num(sl["gain_out_median"]),
+                                  num(sl["gain_out_max"]))
     st_rows = [s for s in stability if s["substeps"] == "1"]
     limit = num(st_rows[0]["limit_s"])
     now = datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
@@ -331,9 +334,10 @@ def build(a):
       "0.2 s, so no implicit method is needed for stability;\n"
       "- **algebra without feedback**: the equilibrium (the pH at the three points) is computed from the "
       "invariants and never enters the balances. An integrator's pH error is therefore its invariants' "
-      "error times the gain of the titration curve, |dpH/dc|, which is small in the buffer regions and "
-      "10^4-10^6 pH per mol/L near equivalence. The pH error is largest where the effluent crosses the "
-      "steep region, and the studies below look there.\n")
+      "error times the gain of the titration curve, |dpH/d eps| = 1 / (ln 10 h dF/dh) at the effluent, "
+      f"which over the step loop's exact effluent ranges from {fmt(gain_lo)} to {fmt(gain_hi)} pH per "
+      f"mol/L of base (median {fmt(gain_med)}; `plant.csv`). The pH error is largest where the effluent "
+      "crosses the steep region, and the studies below look there.\n")
     w("What to expect, then: explicit Euler is cheap per step and first order, so its error falls "
       "tenfold per tenfold of work; IDA (variable-order BDF) costs far more per step and restarts at every "
       "sample (the inputs and dG jump), but its higher order wins once the error asked for is small "
@@ -378,11 +382,17 @@ def build(a):
     win_lo, win_hi = dt_range("window")
     rtols = sorted({num(e["rtol"]) for e in errors if e["method"] == "ida"})
     steps_1800 = 1800.0 / win_lo
+    finest = [e for e in errors if e["method"] == "euler" and e["span"] == "window"
+              and num(e["dt_s"]) == win_lo and not math.isnan(e["cpu_s"])]
+    ns_per_step = (sum(e["cpu_s"] / (int(e["passes"]) * round(0.2 / win_lo)) for e in finest)
+                   / len(finest) * 1e9) if finest else math.nan
     w("Euler (the `thesis` engine, its 2x2 Newton included, with `euler_substeps` n: dt = 0.2 s / n) runs "
       f"from dt = {win_hi:g} s down to {full_lo['step_loop']:g} s over the step loop's 1800 s and "
       f"{full_lo['staircase']:g} s over the staircase's 200 s, and down to {win_lo:g} s "
       f"(n = {round(0.2 / win_lo):,} per sample) on the windows only: over 1800 s, dt = {win_lo:g} s would "
-      f"be {steps_1800:.1e} steps (hours). IDA runs at rtol {rtols[-1]:.0e} to {rtols[0]:.0e} (the other "
+      f"be {steps_1800:.1e} steps, about {steps_1800 * ns_per_step * 1e-9 / 60:.0f} min of CPU at the "
+      f"{ns_per_step:.0f} ns per substep measured on the windows, twice over (errors, then times), for "
+      "one point of the diagram. IDA runs at rtol {rtols[-1]:.0e} to {rtols[0]:.0e} (the other "
       "settings at the engine's defaults: atol 1e-12 mol/L, 1e-6 K, 1e-8 pH), with the pH in and out of "
       "its error test. The CPU time is that of a separate loop of engine steps that measures no error "
       "(minimum over repetitions, repeated to at least 0.3 s in all).\n".replace("e-0", "e-"))
@@ -464,7 +474,7 @@ def build(a):
       "a pH error that is not proportional to it while it is large).\n")
     w(table(["input", "quantity", "dt range [s]", "points", "slope"],
             [[CASE_TITLES[(o["input"], o["span"])], o["quantity"], f"{num(o['dt_min_s']):g}-{num(o['dt_max_s']):g}",
-              o["points"], fmt(num(o["slope"]), 3)] for o in order]))
+              o["points"], f"{num(o['slope']):.3f}"] for o in order]))
     w("\nStability: constant inputs at the valve's largest flow (BF 1.5 L/min, split 0.6, the regulatory "
       "influent) from the listing's initial state for 60 s; the mixers by explicit Euler (n steps of T/n per "
       "sample T) against the exact solution at each sample. The limit is 2 tau_min "
