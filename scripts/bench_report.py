@@ -185,6 +185,7 @@ def build(a):
     import matplotlib.pyplot as plt
 
     R = a.results
+    os.makedirs(a.img, exist_ok=True)
     errors = read_csv(os.path.join(R, "wp_errors.csv"))
     times = read_csv(os.path.join(R, "wp_times.csv"))
     order = read_csv(os.path.join(R, "order.csv"))
@@ -392,7 +393,7 @@ def build(a):
       f"(n = {round(0.2 / win_lo):,} per sample) on the windows only: over 1800 s, dt = {win_lo:g} s would "
       f"be {steps_1800:.1e} steps, about {steps_1800 * ns_per_step * 1e-9 / 60:.0f} min of CPU at the "
       f"{ns_per_step:.0f} ns per substep measured on the windows, twice over (errors, then times), for "
-      "one point of the diagram. IDA runs at rtol {rtols[-1]:.0e} to {rtols[0]:.0e} (the other "
+      f"one point of the diagram. IDA runs at rtol {rtols[-1]:.0e} to {rtols[0]:.0e} (the other "
       "settings at the engine's defaults: atol 1e-12 mol/L, 1e-6 K, 1e-8 pH), with the pH in and out of "
       "its error test. The CPU time is that of a separate loop of engine steps that measures no error "
       "(minimum over repetitions, repeated to at least 0.3 s in all).\n".replace("e-0", "e-"))
