@@ -19,9 +19,11 @@ struct ThesisNewtonOptions {
   //! Stop when |dx| or |ddelta| <= this [mol/L]: the printed `AND` of the two "continue"
   //! tests. [PMBC.BAS DataGen]  (Appendix B's text states a relative 1e-5 rule instead.)
   double step_tolerance = 1e-14;
-  //! DEVIATION [SPEC 1.7]: QuickBASIC's loop has no cap. This one is never reached in the
-  //! thesis's scenarios; reaching it is reported in the result, never silent.
+  //! DEVIATION [SPEC 1.7]: QuickBASIC's loop has no cap (a solve that never stops hangs the
+  //! listing). This one is never reached in the thesis's scenarios; reaching it is reported
+  //! in the result (converged = false), and the thesis engine ends the run there.
   int max_passes = 10000;
+  bool operator==(const ThesisNewtonOptions&) const = default;
 };
 
 //! Outcome of one thesis Newton solve.

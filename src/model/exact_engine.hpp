@@ -20,17 +20,18 @@ class ExactEngine final : public PlantEngine {
   //! Throws std::invalid_argument on a non-positive volume or sample period.
   explicit ExactEngine(const PlantParams& params, const PlantState& initial = ListingInitialState());
 
-  //! Advances the mixers (and blender) exactly over dt with `in` held constant, then
-  //! solves the equilibrium at the influent, midpoint, effluent (and blender) with this
-  //! pass's dG and each point's temperature, warm-started from the previous pass's pH.
-  PointValues Step(const MixerInputs& in) override;
-
   const PlantState& state() const override { return state_; }
   const EngineStats& stats() const override { return stats_; }
   std::string name() const override { return "exact"; }
 
  private:
-  double Solve(const Composition& c, double dg, double temperature_k, std::size_t point);
+  //! Advances the mixers (and blender) exactly over dt with `in` held constant, then
+  //! solves the equilibrium at the influent, midpoint, effluent (and blender) with this
+  //! pass's dG and each point's temperature, warm-started from the previous pass's pH.
+  //! Fails when a state is not finite, or a speciation refuses its input or reaches its cap.
+  PointValues Advance(const MixerInputs& in) override;
+  double Solve(const Composition& c, double dg, double temperature_k, std::size_t point,
+               const std::array<double, 4>& ph_so_far);
 
   PlantParams params_;
   PlantState state_;

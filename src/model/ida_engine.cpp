@@ -34,7 +34,8 @@ Composition NonNegative(Composition c, long long& clamps) {
 }  // namespace
 
 IdaEngine::IdaEngine(const PlantParams& params, const PlantState& initial, const IdaOptions& options)
-    : params_(params),
+    : PlantEngine(params),
+      params_(params),
       options_(options),
       dae_(params, options.formulation, options.algebra),
       state_(initial) {
@@ -147,16 +148,20 @@ void IdaEngine::Harvest() {
   if (IDAGetNumErrTestFails(mem, &v) == IDA_SUCCESS) stats_.ida_error_test_failures += v;
 }
 
-void IdaEngine::Fail(const char* call, int flag, double t_local) {
+void IdaEngine::FailIda(const char* call,
+                        int flag,
+                        double t_local,
+                        const char* flag_name,
+                        std::string message) {
   const std::span<double> y = Span(y_.get());
   EngineFailureInfo info;
   info.engine = name();
   info.sample = sample_;
   info.time_s = static_cast<double>(sample_) * params_.dt_s + t_local;
   info.flag = flag;
-  info.flag_name = IdaFlagName(flag);
+  info.flag_name = flag_name ? flag_name : IdaFlagName(flag);
   info.call = call;
-  info.message = last_message_;
+  info.message = flag_name ? std::move(message) : last_message_;
   info.state = dae_.State(y);
   if (!params_.blender) info.state.blender = state_.blender;
   for (std::size_t j = 0; j < dae_.points(); ++j) info.ph[j] = dae_.Ph(j, y);
@@ -166,15 +171,26 @@ void IdaEngine::Fail(const char* call, int flag, double t_local) {
   throw EngineFailure(std::move(info));
 }
 
-double IdaEngine::SolvePoint(std::size_t point) {
+double IdaEngine::SolvePoint(std::size_t point, double t_local) {
+  static constexpr const char* kPointName[] = {"influent", "midpoint", "effluent", "blender"};
   const std::span<double> y = Span(y_.get());
   SpeciationOptions o;
   o.ph_guess = dae_.points() > 0 ? dae_.Ph(point, y) : ph_guess_[point];
   const Composition c = NonNegative(dae_.PointComposition(point, y), stats_.ida_clamped_concentrations);
-  const SpeciationResult r =
-      SolveSpeciation(c, dae_.dg_cal_per_mol(), dae_.PointTemperature(point, y), o);
+  SpeciationResult r;
+  try {
+    r = SolveSpeciation(c, dae_.dg_cal_per_mol(), dae_.PointTemperature(point, y), o);
+  } catch (const std::invalid_argument& e) {
+    FailIda("SolveSpeciation", 0, t_local, kFailSpeciationRefused,
+            std::string("at the ") + kPointName[point] + ": " + e.what());
+  }
   stats_.speciation_iterations += r.iterations;
-  if (r.status != SpeciationStatus::kConverged) ++stats_.not_converged;
+  if (r.status != SpeciationStatus::kConverged) {
+    ++stats_.not_converged;
+    FailIda("SolveSpeciation", 0, t_local, kFailSpeciationCap,
+            std::string("the speciation at the ") + kPointName[point] + " did not converge in " +
+                std::to_string(r.iterations) + " iterations");
+  }
   if (dae_.points() > 0) dae_.SetAlgebraic(point, r, y);
   ph_guess_[point] = r.ph;
   return r.ph;
@@ -186,7 +202,7 @@ void IdaEngine::InitialiseAlgebraic() {
     if (options_.initial_ph_guess) {
       dae_.SetAlgebraicFromPh(j, *options_.initial_ph_guess, y);
     } else {
-      (void)SolvePoint(j);
+      (void)SolvePoint(j, 0.0);
     }
   }
 }
@@ -224,9 +240,9 @@ void IdaEngine::Restart() {
   const bool scalar = options_.restart == IdaRestart::kScalar || dae_.points() == 0;
   if (scalar) {
     // y_a by the scalar solve, y'_d = f(y_d), y'_a from the differentiated constraint.
-    for (std::size_t j = 0; j < dae_.points(); ++j) (void)SolvePoint(j);
+    for (std::size_t j = 0; j < dae_.points(); ++j) (void)SolvePoint(j, 0.0);
     dae_.DifferentialSlopes(y, yp);
-    if (dae_.AlgebraicSlopes(y, yp) != 0) Fail("AlgebraicSlopes", IDA_RES_FAIL, 0.0);
+    if (dae_.AlgebraicSlopes(y, yp) != 0) FailIda("AlgebraicSlopes", IDA_RES_FAIL, 0.0);
     ReInit();
   } else {
     // IDACalcIC(IDA_YA_YDP_INIT): y_a and y'_d from y_d, starting from the previous pH.
@@ -236,13 +252,13 @@ void IdaEngine::Restart() {
     const int flag = IDACalcIC(mem, IDA_YA_YDP_INIT, params_.dt_s);
     if (flag < 0) {
       Harvest();
-      Fail("IDACalcIC", flag, 0.0);
+      FailIda("IDACalcIC", flag, 0.0);
     }
     CheckIda(IDAGetConsistentIC(mem, y_.get(), yp_.get()), "IDAGetConsistentIC");
     if (options_.restart == IdaRestart::kCalcIcSlope) {
       // IDACalcIC leaves y'_a as it was given (the previous stop time's): complete it.
       Harvest();
-      if (dae_.AlgebraicSlopes(y, yp) != 0) Fail("AlgebraicSlopes", IDA_RES_FAIL, 0.0);
+      if (dae_.AlgebraicSlopes(y, yp) != 0) FailIda("AlgebraicSlopes", IDA_RES_FAIL, 0.0);
       ReInit();
     }
   }
@@ -251,7 +267,7 @@ void IdaEngine::Restart() {
   CheckIda(IDASetStopTime(mem, params_.dt_s), "IDASetStopTime");
 }
 
-PointValues IdaEngine::Step(const MixerInputs& in) {
+PointValues IdaEngine::Advance(const MixerInputs& in) {
   dae_.SetInputs(in);
   std::copy(Span(y_.get()).begin(), Span(y_.get()).end(), saved_y_.begin());
   std::copy(Span(yp_.get()).begin(), Span(yp_.get()).end(), saved_yp_.begin());
@@ -261,7 +277,7 @@ PointValues IdaEngine::Step(const MixerInputs& in) {
   sunrealtype t_reached = 0.0;
   const int flag = IDASolve(mem_.get(), params_.dt_s, &t_reached, y_.get(), yp_.get(), IDA_NORMAL);
   Harvest();
-  if (flag < 0) Fail("IDASolve", flag, t_reached);
+  if (flag < 0) FailIda("IDASolve", flag, t_reached);
   sunrealtype h_next = 0.0;
   if (IDAGetCurrentStep(mem_.get(), &h_next) == IDA_SUCCESS) next_step_s_ = h_next;
 
@@ -276,7 +292,7 @@ PointValues IdaEngine::Step(const MixerInputs& in) {
   const std::size_t points = params_.blender ? 4 : 3;
   std::array<double, 4> ph{kNaN, kNaN, kNaN, kNaN};
   for (std::size_t j = 0; j < points; ++j) {
-    ph[j] = dae_.points() > 0 ? dae_.Ph(j, y) : SolvePoint(j);
+    ph[j] = dae_.points() > 0 ? dae_.Ph(j, y) : SolvePoint(j, params_.dt_s);
   }
   out.ph = {ph[0], ph[1], ph[2]};
   if (params_.blender) {

@@ -37,11 +37,6 @@ class IdaEngine final : public PlantEngine {
   IdaEngine(const IdaEngine&) = delete;
   IdaEngine& operator=(const IdaEngine&) = delete;
 
-  //! One sample: restart, integrate to the stop time dt, report the algebraic pH there.
-  //! Throws EngineFailure when IDACalcIC or IDASolve fail; the engine is then left at the
-  //! last completed sample.
-  PointValues Step(const MixerInputs& in) override;
-
   const PlantState& state() const override { return state_; }
   const EngineStats& stats() const override { return stats_; }
   std::string name() const override { return "ida"; }
@@ -49,6 +44,11 @@ class IdaEngine final : public PlantEngine {
   const MixerDae& dae() const { return dae_; }
 
  private:
+  //! One sample: restart, integrate to the stop time dt, report the algebraic pH there.
+  //! Fails when IDACalcIC or IDASolve fail, or a scalar speciation refuses its input or reaches
+  //! its cap; the engine's y is then reset to the last completed sample.
+  PointValues Advance(const MixerInputs& in) override;
+
   static int ResidualCallback(sunrealtype t, N_Vector y, N_Vector yp, N_Vector r,
                               void* self) noexcept;
   static int JacobianCallback(sunrealtype t, sunrealtype cj, N_Vector y, N_Vector yp,
@@ -67,8 +67,11 @@ class IdaEngine final : public PlantEngine {
   double CurvatureStep();
   // Adds IDA's counters since the last IDAReInit to stats_.
   void Harvest();
-  [[noreturn]] void Fail(const char* call, int flag, double t_local);
-  double SolvePoint(std::size_t point);
+  // The EngineFailure at t_local into the sample: IDA's flag, or flag 0 and `flag_name`.
+  [[noreturn]] void FailIda(const char* call, int flag, double t_local,
+                            const char* flag_name = nullptr, std::string message = {});
+  // The pH of `point` by the robust scalar solve at t_local into the sample [s].
+  double SolvePoint(std::size_t point, double t_local);
 
   PlantParams params_;
   IdaOptions options_;

@@ -98,6 +98,13 @@ Influent InfluentAt(const InfluentSchedule& s, double time_s, const InfluentDrif
       ++in.clipped;
     }
   }
+  // DEVIATION [SPEC 1.4]: the listing clips the concentrations only; its flow drift (b2 =
+  // 2.5e-4 L/min) never comes near zero, but a larger one can, and a negative flow has no
+  // meaning: the flow stops at zero instead (counted by the closed loop).
+  if (in.flow_lpm < 0.0) {
+    in.flow_lpm = 0.0;
+    in.flow_clipped = true;
+  }
   return in;
 }
 

@@ -64,13 +64,14 @@ std::string ToString(RampReading reading);
 //! Ramp upset (6.3) from 30 s to 1500 s with the chosen end values. [W89 Table 6.3]
 InfluentSchedule RampSchedule(RampReading reading = RampReading::kTable);
 
-//! The influent of one pass: nominal plus drift, concentrations clipped at zero.
+//! The influent of one pass: nominal plus drift, concentrations (and the flow) clipped at zero.
 struct Influent {
   Composition composition;   //!< base = 0 [mol/L]
   double dg_cal_per_mol = 0.0;  //!< g [cal/mol]
   double temperature_k = 0.0;   //!< tinc [K]
   double flow_lpm = 0.0;        //!< afc [L/min]
   int clipped = 0;              //!< how many of the three concentrations were clipped at 0
+  bool flow_clipped = false;    //!< the flow's drift took it below 0 and it was clipped at 0
 };
 
 //! The influent at time t [s] with the current drifts. [PMBC.BAS main program]

@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "model/equilibrium_thesis.hpp"
 #include "model/ida_options.hpp"
 #include "model/mixer.hpp"
 
@@ -44,15 +45,27 @@ struct EngineStats {
   long long ida_clamped_concentrations = 0;
 };
 
-//! What an engine that failed numerically reports: where, why and its state there.
+//! flag_name of the failures that are not an integrator's return flag (IDA's are IDA_*).
+//! docs/errors.md lists each with its message.
+inline constexpr const char* kFailInputOutOfDomain = "INPUT_OUT_OF_DOMAIN";  //!< a flow < 0, ...
+inline constexpr const char* kFailZeroFlow = "ZERO_FLOW";  //!< thesis Euler: AF + BF1 = 0
+inline constexpr const char* kFailNonFiniteState = "NON_FINITE_STATE";
+inline constexpr const char* kFailNonFinitePh = "NON_FINITE_PH";
+inline constexpr const char* kFailNewtonCap = "NEWTON_MAX_PASSES";  //!< the thesis Newton's cap
+inline constexpr const char* kFailSpeciationCap = "SPECIATION_MAX_ITERATIONS";
+inline constexpr const char* kFailSpeciationRefused = "SPECIATION_REFUSED";
+inline constexpr const char* kFailNonFiniteSetpoint = "NON_FINITE_SETPOINT";  //!< closed loop
+
+//! What a run that failed numerically reports: where, why and the plant's state there. Every
+//! failure of a run takes this form, whichever engine or solver it came from.
 struct EngineFailureInfo {
   std::string engine;       //!< the engine's name
   long long sample = 0;     //!< index of the sample that failed (0 = the first) [-]
-  double time_s = 0.0;      //!< plant time the integrator had reached [s]
-  int flag = 0;             //!< the integrator's return flag (IDA: < 0) [-]
-  std::string flag_name;    //!< e.g. "IDA_CONV_FAIL"
-  std::string call;         //!< the call that failed, e.g. "IDASolve"
-  std::string message;      //!< the integrator's own message, when it gave one
+  double time_s = 0.0;      //!< plant time reached: IDA's, else the failing sample's end [s]
+  int flag = 0;             //!< the integrator's return flag (IDA: < 0; 0 for the others) [-]
+  std::string flag_name;    //!< e.g. "IDA_CONV_FAIL", kFailNewtonCap
+  std::string call;         //!< the call that failed, e.g. "IDASolve", "ThesisSpeciation"
+  std::string message;      //!< what went wrong (the integrator's own message, for IDA)
   PlantState state;         //!< the vessels at time_s
   //! pH of the influent, midpoint, effluent and blender at time_s (NaN: none) [-]
   std::array<double, 4> ph{std::numeric_limits<double>::quiet_NaN(),
@@ -74,16 +87,52 @@ class EngineFailure : public std::runtime_error {
 //! An engine advances the mixers over one sample with the inputs held constant and returns
 //! the equilibrium at the measured points at the end of the sample. Engines replace only the
 //! mixers; instruments, valve and controller are the same for all. [SPEC 1.2]
+//!
+//! Every engine failure takes one path: Step checks the inputs, lets the engine advance, and
+//! checks its outcome; a refusal, a solver that did not converge, or a non-finite number
+//! throws EngineFailure with the sample, the plant time and the state there.
 class PlantEngine {
  public:
+  //! `params`: the plant the engine simulates (its dt and blender are what Step checks).
+  explicit PlantEngine(const PlantParams& params)
+      : dt_s_(params.dt_s), blender_(params.blender) {}
   virtual ~PlantEngine() = default;
+
   //! Advance one sample dt with inputs `in` held constant; pH at the end of the sample with
   //! this sample's dG and each vessel's temperature. Throws EngineFailure when the
-  //! integration fails (the state is then that of the last completed sample).
-  virtual PointValues Step(const MixerInputs& in) = 0;
+  //! inputs are outside the plant's domain (a flow or concentration < 0 or not finite, a
+  //! temperature <= 0 K or not finite, dG not finite), when a solver refuses its input or does
+  //! not converge, or when a state or pH is not finite. After a failure the engine is not to
+  //! be stepped again (the failure's info holds the state where it failed).
+  PointValues Step(const MixerInputs& in);
+
   virtual const PlantState& state() const = 0;
   virtual const EngineStats& stats() const = 0;
   virtual std::string name() const = 0;
+  //! Samples completed [-].
+  long long samples() const { return samples_; }
+
+ protected:
+  //! The engine's own sample (inputs already checked); throws EngineFailure for its solvers'
+  //! outcomes, e.g. through Fail.
+  virtual PointValues Advance(const MixerInputs& in) = 0;
+
+  //! Throws the EngineFailure of the sample in progress at its end (plant time
+  //! (samples() + 1) dt), with `state` and the pH solved so far (NaN: not solved).
+  [[noreturn]] void Fail(std::string call,
+                         std::string flag_name,
+                         std::string message,
+                         const PlantState& state,
+                         const std::array<double, 4>& ph) const;
+
+  //! Throws kFailNonFiniteState (by Fail) unless every vessel's concentrations and
+  //! temperature are finite; `call` names what produced `state`.
+  void CheckFinite(const PlantState& state, const char* call) const;
+
+ private:
+  double dt_s_ = 0.2;
+  bool blender_ = false;
+  long long samples_ = 0;
 };
 
 //! The engines pmbc has.
@@ -97,11 +146,27 @@ enum class EngineKind {
 EngineKind ParseEngineKind(const std::string& name);
 std::string ToString(EngineKind kind);
 
+//! How the thesis engine solves the equilibrium at each point after its Euler step.
+enum class ThesisEquilibrium {
+  kNewton,  //!< the thesis's 2x2 Newton with its restarts (PMBC.BAS DataGen; the default)
+  //! DEVIATION [SPEC 1.2], option only: the robust SolveSpeciation (equilibrium.hpp),
+  //! warm-started from the point's previous pH, as the exact engine solves it.
+  kRobust,
+};
+
+//! "newton" or "robust"; throws std::invalid_argument naming the choices.
+ThesisEquilibrium ParseThesisEquilibrium(const std::string& name);
+std::string ToString(ThesisEquilibrium e);
+
 //! Settings of an engine beyond the plant's parameters.
 struct EngineOptions {
   //! kThesis only: explicit Euler substeps per sample (step dt / n). 1 is the listing's
   //! DataGen, bit for bit; more are for convergence studies and benchmarks [-].
   int euler_substeps = 1;
+  //! kThesis only: the equilibrium solver at each point.
+  ThesisEquilibrium thesis_equilibrium = ThesisEquilibrium::kNewton;
+  //! kThesis with kNewton only: the Newton's stopping rule and its cap (the listing has none).
+  ThesisNewtonOptions thesis_newton;
   //! kIda only: tolerances, orders, formulation and restarts (ida_options.hpp).
   IdaOptions ida;
 };

@@ -1,59 +1,148 @@
 #include "model/thesis_engine.hpp"
 
+#include <cmath>
+#include <limits>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 
+#include "model/equilibrium.hpp"
 #include "model/water.hpp"
 #include "model/weak_acid.hpp"
 
 namespace pmbc::model {
+namespace {
 
-ThesisEngine::ThesisEngine(const PlantParams& params, const PlantState& initial, int euler_substeps)
-    : params_(params), substep_params_(params), euler_substeps_(euler_substeps), state_(initial) {
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr const char* kPointName[] = {"influent", "midpoint", "effluent", "blender"};
+
+std::string Describe(const Composition& c, double temperature_k) {
+  std::ostringstream os;
+  os << "weak_acid " << c.weak_acid << ", strong_acid " << c.strong_acid << ", salt " << c.salt
+     << ", base " << c.base << " mol/L at " << temperature_k << " K";
+  return os.str();
+}
+
+}  // namespace
+
+ThesisEngine::ThesisEngine(const PlantParams& params,
+                           const PlantState& initial,
+                           int euler_substeps,
+                           ThesisEquilibrium equilibrium,
+                           const ThesisNewtonOptions& newton)
+    : PlantEngine(params),
+      params_(params),
+      substep_params_(params),
+      euler_substeps_(euler_substeps),
+      equilibrium_(equilibrium),
+      newton_options_(newton),
+      state_(initial) {
   if (euler_substeps < 1) {
     throw std::invalid_argument("ThesisEngine: Euler substeps " + std::to_string(euler_substeps) +
                                 " must be >= 1");
   }
+  if (newton.max_passes < 1) {
+    throw std::invalid_argument("ThesisEngine: Newton max passes " +
+                                std::to_string(newton.max_passes) + " must be >= 1");
+  }
   substep_params_.dt_s = params.dt_s / static_cast<double>(euler_substeps);
+  ph_guess_.fill(std::numeric_limits<double>::quiet_NaN());
 }
 
-void ThesisEngine::Count(const ThesisSpeciationResult& r) {
-  stats_.newton_iterations += r.iterations;
-  stats_.singular_restarts += r.singular_restarts;
-  stats_.negative_restarts += r.negative_restarts;
-  if (!r.converged) ++stats_.not_converged;
+double ThesisEngine::Solve(const Composition& c,
+                           double dg,
+                           double t,
+                           std::size_t point,
+                           const std::array<double, 4>& ph_so_far) {
+  // Ka=exp(-g/(r*t)); kw=(10.0D0)^(-c1-c2*t-c3*t^2)  [PMBC.BAS DataGen]
+  const double ka = DissociationConstant(dg, t);
+  const double kw = WaterIonProduct(t);
+  if (equilibrium_ == ThesisEquilibrium::kNewton) {
+    const ThesisSpeciationResult r = ThesisSpeciation(c, ka, kw, newton_[point], newton_options_);
+    stats_.newton_iterations += r.iterations;
+    stats_.singular_restarts += r.singular_restarts;
+    stats_.negative_restarts += r.negative_restarts;
+    if (!r.converged) {
+      ++stats_.not_converged;
+      std::ostringstream os;
+      os << "the thesis Newton at the " << kPointName[point] << " reached its cap of "
+         << newton_options_.max_passes << " passes without dx or ddelta falling to "
+         << newton_options_.step_tolerance << " mol/L (" << Describe(c, t) << ", dG " << dg
+         << " cal/mol; last x " << newton_[point].x << ", delta " << newton_[point].delta
+         << " mol/L); the listing has no cap and would not stop";
+      if (c.weak_acid < 0.0 || c.strong_acid < 0.0 || c.salt < 0.0 || c.base < 0.0) {
+        os << "; a concentration is negative: the explicit Euler step overshoots below zero when "
+              "dt > 2 tau (tau = 60 V / outflow; dt = "
+           << params_.dt_s << " s)";
+      }
+      os << ". The robust equilibrium (thesis.equilibrium = \"robust\") solves every point";
+      Fail("ThesisSpeciation", kFailNewtonCap, os.str(), state_, ph_so_far);
+    }
+    return r.ph;
+  }
+  SpeciationOptions o;
+  o.ph_guess = ph_guess_[point];
+  SpeciationResult r;
+  try {
+    r = SolveSpeciationK(c, ka, kw, o);
+  } catch (const std::invalid_argument& e) {
+    std::string message = std::string("at the ") + kPointName[point] + ": " + e.what();
+    if (c.weak_acid < 0.0 || c.strong_acid < 0.0 || c.salt < 0.0 || c.base < 0.0) {
+      std::ostringstream os;
+      os << "; the explicit Euler step overshoots below zero when dt > 2 tau (tau = 60 V / "
+            "outflow; dt = "
+         << params_.dt_s << " s)";
+      message += os.str();
+    }
+    Fail("SolveSpeciation", kFailSpeciationRefused, message, state_, ph_so_far);
+  }
+  stats_.speciation_iterations += r.iterations;
+  if (r.status != SpeciationStatus::kConverged) {
+    ++stats_.not_converged;
+    Fail("SolveSpeciation",
+         kFailSpeciationCap,
+         std::string("the speciation at the ") + kPointName[point] + " did not converge in " +
+             std::to_string(r.iterations) + " iterations (" + Describe(c, t) + ")",
+         state_,
+         ph_so_far);
+  }
+  ph_guess_[point] = r.ph;
+  return r.ph;
 }
 
-PointValues ThesisEngine::Step(const MixerInputs& in) {
+PointValues ThesisEngine::Advance(const MixerInputs& in) {
+  // tau = 60 vol / (af + bfc1): DataGen divides by the flow through mixer 1.
+  if (!(in.influent.flow_lpm + in.base_flow_1_lpm > 0.0)) {
+    std::ostringstream os;
+    os << "the flow through mixer 1, AF + BF1 = " << in.influent.flow_lpm << " + "
+       << in.base_flow_1_lpm
+       << " L/min, is 0: DataGen's residence time 60 V / (AF + BF1) divides by it (the exact "
+          "and ida engines hold the mixers instead)";
+    Fail("ThesisEulerStep", kFailZeroFlow, os.str(), state_, {kNaN, kNaN, kNaN, kNaN});
+  }
   if (euler_substeps_ == 1) {
     ThesisEulerStep(state_, in, params_);
   } else {
     for (int k = 0; k < euler_substeps_; ++k) ThesisEulerStep(state_, in, substep_params_);
   }
+  CheckFinite(state_, "ThesisEulerStep");
   ++stats_.steps;
   const double g = in.influent.dg_cal_per_mol;
   PointValues out;
   const std::array<const Composition*, 3> comps = {
       &in.influent.composition, &state_.mixers[0].composition, &state_.mixers[1].composition};
-  out.temperature_k = {in.influent.temperature_k, state_.mixers[0].temperature_k,
-                       state_.mixers[1].temperature_k};
-  for (int i = 0; i < 3; ++i) {
-    const double t = out.temperature_k[i];
-    // Ka=exp(-g/(r*t)); kw=(10.0D0)^(-c1-c2*t-c3*t^2)  [PMBC.BAS DataGen]
-    const double ka = DissociationConstant(g, t);
-    const double kw = WaterIonProduct(t);
+  out.temperature_k = {
+      in.influent.temperature_k, state_.mixers[0].temperature_k, state_.mixers[1].temperature_k};
+  std::array<double, 4> ph = {kNaN, kNaN, kNaN, kNaN};
+  for (std::size_t i = 0; i < 3; ++i) {
     Composition c = *comps[i];
     if (i == 0) c.base = 0.0;  // basek=0.0D0 at the influent
-    const ThesisSpeciationResult r = ThesisSpeciation(c, ka, kw, newton_[i]);
-    Count(r);
-    out.ph[i] = r.ph;
+    ph[i] = Solve(c, g, out.temperature_k[i], i, ph);
+    out.ph[i] = ph[i];
   }
   if (params_.blender) {
     const double t = state_.blender.temperature_k;
-    const ThesisSpeciationResult r = ThesisSpeciation(
-        state_.blender.composition, DissociationConstant(g, t), WaterIonProduct(t), newton_[3]);
-    Count(r);
-    out.ph_blend = r.ph;
+    out.ph_blend = Solve(state_.blender.composition, g, t, 3, ph);
     out.temperature_blend_k = t;
   }
   return out;
