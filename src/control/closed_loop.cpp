@@ -65,6 +65,17 @@ ClosedLoopSummary RunClosedLoop(const ClosedLoopOptions& o,
   std::array<double, 3> ph_filt = {2.0, 3.5, 7.0};
   double bfc = o.initial_base_flow_lpm;
 
+  // The summary's totals after `passes` completed passes (all of them, or those before a
+  // failure).
+  auto finish = [&](int passes) {
+    sum.passes = passes;
+    const ControllerCounters c = controller->counters();
+    sum.adaptpar_calls = c.adaptpar_calls;
+    sum.adaptpar_not_converged = c.adaptpar_not_converged;
+    sum.fits = c.fits;
+    sum.base_used_mol = sum.base_used_l * o.plant.base_concentration;
+    sum.engine = engine->stats();
+  };
   sum.passes = PassCount(o);
   bool previous_instant_adapted = false;
   PassRecord rec;
@@ -79,17 +90,14 @@ ClosedLoopSummary RunClosedLoop(const ClosedLoopOptions& o,
     drifts.Update(rng, o.disturbances);
     in.influent = model::InfluentAt(o.influent, time, drifts);
     sum.influent_clips += in.influent.clipped;
+    if (in.influent.flow_clipped) ++sum.influent_flow_clips;
 
     model::PointValues pv;
     const auto plant_start = std::chrono::steady_clock::now();
     try {
       pv = engine->Step(in);
     } catch (const model::EngineFailure& e) {
-      sum.passes = i;
-      sum.adaptpar_calls = controller->counters().adaptpar_calls;
-      sum.adaptpar_not_converged = controller->counters().adaptpar_not_converged;
-      sum.base_used_mol = sum.base_used_l * o.plant.base_concentration;
-      sum.engine = engine->stats();
+      finish(i);
       throw ClosedLoopFailure(e, sum);
     }
     sum.plant_time_s +=
@@ -118,6 +126,38 @@ ClosedLoopSummary RunClosedLoop(const ClosedLoopOptions& o,
                               .influent_temperature_k = pv.temperature_k[0],
                               .effluent_temperature_k = pv.temperature_k[2]};
     const ControllerStep step = controller->Step(time, ci, base);
+    if (!std::isfinite(step.setpoint_lpm) || !std::isfinite(step.split)) {
+      // The listing would carry the NaN (or stop on QuickBASIC's overflow or division by
+      // zero): the run fails here, with the plant's state at the end of the pass.
+      std::ostringstream msg;
+      // NaN as "nan" whatever its sign bit (inf / inf is -nan on x86).
+      auto number = [](double v) {
+        std::ostringstream t;
+        if (std::isnan(v)) {
+          t << "nan";
+        } else {
+          t << v;
+        }
+        return t.str();
+      };
+      msg << "the controller's base flow set point is " << number(step.setpoint_lpm)
+          << " L/min and its split " << number(step.split)
+          << " (filtered readings: wastewater flow " << number(eafcf) << " L/min, base flow "
+          << number(ebfcf) << " L/min; CalBase's base estimates " << number(base.e[1]) << ", "
+          << number(base.e[2]) << " mol/L; model Af " << number(step.af_fict) << " mol/L, dGf "
+          << number(step.dg_fict) << " cal/mol)";
+      model::EngineFailureInfo info;
+      info.engine = engine->name();
+      info.sample = i;
+      info.time_s = time + dt;
+      info.flag_name = model::kFailNonFiniteSetpoint;
+      info.call = o.controller_kind == ControllerKind::kPi ? "PiController" : "Sprvsr";
+      info.message = msg.str();
+      info.state = engine->state();
+      info.ph = {pv.ph[0], pv.ph[1], pv.ph[2], pv.ph_blend};
+      finish(i);
+      throw ClosedLoopFailure(model::EngineFailure(std::move(info)), sum);
+    }
 
     sum.base_used_l += bfc * dt / model::kSecondsPerMinute;
     // bfsp=ebfsp; CALL pictl(bfsp, bfc)
@@ -129,9 +169,12 @@ ClosedLoopSummary RunClosedLoop(const ClosedLoopOptions& o,
         break;
       }
     }
+    if (!(eafcf > 0.0)) ++sum.wastewater_flow_readings_nonpositive;
+    if (base.e[1] < 0.0 || base.e[2] < 0.0) ++sum.base_estimates_negative;
+    if (step.setpoint_clipped) ++sum.setpoint_clips;
     if (step.control_instant) {
       ++sum.control_instants;
-      if (step.setpoint_clipped) ++sum.setpoint_clips;
+      if (step.target_clipped) ++sum.target_clips;
       // IF (time>200) THEN proIAE=proIAE+ABS(e)
       if (time > o.iae_start_s) {
         sum.iae += std::abs(step.error);
@@ -193,11 +236,7 @@ ClosedLoopSummary RunClosedLoop(const ClosedLoopOptions& o,
       observer(rec);
     }
   }
-  sum.adaptpar_calls = controller->counters().adaptpar_calls;
-  sum.adaptpar_not_converged = controller->counters().adaptpar_not_converged;
-  sum.fits = controller->counters().fits;
-  sum.base_used_mol = sum.base_used_l * o.plant.base_concentration;
-  sum.engine = engine->stats();
+  finish(sum.passes);
   return sum;
 }
 

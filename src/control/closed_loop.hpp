@@ -105,8 +105,18 @@ struct ClosedLoopSummary {
   double time_setpoint_zero_s = 0.0;
   int samples_temperature_outside_fit = 0;  //!< passes with any T outside 273-333 K
   int influent_clips = 0;             //!< concentrations clipped at zero (count)
-  int setpoint_clips = 0;             //!< control instants whose BF_sp was clipped to 0 or max
+  int influent_flow_clips = 0;        //!< passes whose wastewater flow was clipped at zero
+  //! Passes whose BF_sp was clipped to 0 or max: control instants, and with the ratio action
+  //! between instants (ratio_between_instants) the passes between them too.
+  int setpoint_clips = 0;
+  int target_clips = 0;               //!< control instants whose GMC pH_ss was clipped to 0-14
   int readings_ph_outside_0_14 = 0;   //!< passes with a pH reading outside 0-14 (e.g. a bias)
+  //! Passes with the filtered wastewater flow reading <= 0 L/min (e.g. a flow-meter bias): the
+  //! control law divides by it (ratio = BF_sp / AF) as the listing does.
+  int wastewater_flow_readings_nonpositive = 0;
+  //! Passes with a CalBase base estimate e_2 or e_3 below 0 mol/L (e.g. a base flow-meter
+  //! bias reading a negative flow); the listing does not clip them.
+  int base_estimates_negative = 0;
   model::EngineStats engine;
   //! Wall-clock time spent in the plant engine's Step, all passes [s] (not reproducible).
   double plant_time_s = 0.0;
@@ -118,8 +128,10 @@ struct ClosedLoopSummary {
 //! Called after every pass with its record.
 using PassObserver = std::function<void(const PassRecord&)>;
 
-//! The plant engine failed during a closed loop: the summary of the passes before the failing
-//! one (summary().passes of them; the observer has seen each), and why.
+//! The run failed numerically: the plant engine failed (EngineFailure), or the controller
+//! returned a set point or split that is not finite (kFailNonFiniteSetpoint). Holds the
+//! summary of the passes before the failing one (summary().passes of them; the observer has
+//! seen each), and why.
 class ClosedLoopFailure : public model::EngineFailure {
  public:
   ClosedLoopFailure(const model::EngineFailure& failure, ClosedLoopSummary partial)
@@ -132,7 +144,7 @@ class ClosedLoopFailure : public model::EngineFailure {
 
 //! Runs the closed loop with the options' engine, drawing from `rng` (11 draws per pass).
 //! Throws std::invalid_argument when the options are invalid, ClosedLoopFailure when the
-//! plant engine fails.
+//! run fails numerically (the plant engine, or a set point that is not finite).
 ClosedLoopSummary RunClosedLoop(const ClosedLoopOptions& options,
                                 model::RandomStream& rng,
                                 const PassObserver& observer = {});

@@ -33,6 +33,7 @@ struct ControllerStep {
   double sv = std::numeric_limits<double>::quiet_NaN();        //!< filtered sd of pH_out [pH]
   double ph_ss_target = std::numeric_limits<double>::quiet_NaN();  //!< GMC target [pH]
   bool setpoint_clipped = false;  //!< the base flow set point was clipped to 0 or the maximum
+  bool target_clipped = false;    //!< the GMC target pH_ss was clipped to [0, 14] (pmbc only)
 };
 
 //! Fits by outcome over a run. The thesis estimator's outcomes: not converged in 75

@@ -21,16 +21,25 @@ std::optional<std::string> Validate(const GmcOptions& o);
 
 //! The effluent pH the next steady state should have: [W89 Eq. 5.2.1]
 //!   pH_ss = pH_out + K1 e + K2 int(e),  clipped to [ph_ss_min, ph_ss_max]
-//! with e = setpoint - pH_out [pH] and int(e) [pH s] including this instant's e.
-inline double GmcTarget(double ph_out, double error, double error_integral, const GmcOptions& o) {
+//! with e = setpoint - pH_out [pH] and int(e) [pH s] including this instant's e. When
+//! `clipped` is given, it says whether the clip applied (counted by the closed loop).
+inline double GmcTarget(double ph_out,
+                        double error,
+                        double error_integral,
+                        const GmcOptions& o,
+                        bool* clipped = nullptr) {
   const double k1 = o.k1_base - o.k1_slope * std::abs(error);
   const double k2 = o.k2_base - o.k2_slope * std::abs(error);
   double phss = ph_out + k1 * error + k2 * error_integral;
+  bool clip = true;
   if (phss > o.ph_ss_max) {
     phss = o.ph_ss_max;
   } else if (phss < o.ph_ss_min) {
     phss = o.ph_ss_min;
+  } else {
+    clip = false;
   }
+  if (clipped) *clipped = clip;
   return phss;
 }
 

@@ -104,7 +104,18 @@ ControllerStep Supervisor::Step(double time_s,
   ControllerStep step;
   const double eafcf = in.wastewater_flow_lpm;
   if (!(time_s > ctltime_)) {
-    if (o_.ratio_between_instants) ebfsp_ = ratio_ * eafcf;
+    if (o_.ratio_between_instants) {
+      ebfsp_ = ratio_ * eafcf;
+      // The set point's clip to [0, max] as at the control instants: with the wastewater flow
+      // reading near zero (a flow-meter bias) the ratio action could ask for a negative flow.
+      if (ebfsp_ < 0.0) {
+        ebfsp_ = 0.0;
+        step.setpoint_clipped = true;
+      } else if (ebfsp_ > o_.base_flow_max_lpm) {
+        ebfsp_ = o_.base_flow_max_lpm;
+        step.setpoint_clipped = true;
+      }
+    }
     Snapshot(step);
     return step;
   }
@@ -119,7 +130,7 @@ ControllerStep Supervisor::Step(double time_s,
   filter_.Update(in.ph_out_measured, o_.trigger.filter_alpha);
 
   // [W89 Eq. 5.2.1] pH_ss = pH_out + K1 e + K2 int(e), clipped to [0, 14]
-  phss_ = GmcTarget(in.ph_out_measured, e, eint_, o_.gmc);
+  phss_ = GmcTarget(in.ph_out_measured, e, eint_, o_.gmc, &step.target_clipped);
 
   const estimation::SsinvInputs ssinv{.wastewater_flow_lpm = eafcf,
                                       .temperature_k = in.effluent_temperature_k,
