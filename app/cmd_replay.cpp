@@ -29,7 +29,8 @@ struct ReplayConfig {
   std::string out_path;
   std::string summary_path;
   bool timing = false;
-  FlagValues ida;  //!< the ida engine's flags (keys of [ida])
+  FlagValues ida;     //!< the ida engine's flags (keys of [ida])
+  FlagValues thesis;  //!< the thesis engine's flags (keys of [thesis])
 };
 
 std::string ReadWholeFile(const std::string& path) {
@@ -99,6 +100,7 @@ void AddReplayCommand(CLI::App& app, CommandAction& action) {
                   "JSON summary: status, engine counters, the ida settings (docs/cli.md)");
   sub->add_flag("--timing", cfg->timing,
                 "add the replay's wall-clock time to the summary (not reproducible)");
+  AddFlagOptions(*sub, ThesisFlags(), cfg->thesis);
   AddFlagOptions(*sub, IdaFlags(), cfg->ida);
   sub->callback([cfg, &action] {
     action = [cfg] {
@@ -113,7 +115,10 @@ void AddReplayCommand(CLI::App& app, CommandAction& action) {
         // The [ida] keys, with the scenario file's checks and messages.
         Scenario flags = BuiltinScenario("step");
         ApplyFlags(flags, IdaFlags(), cfg->ida);
+        ApplyFlags(flags, ThesisFlags(), cfg->thesis);
         options.ida = flags.options.engine_options.ida;
+        options.thesis_equilibrium = flags.options.engine_options.thesis_equilibrium;
+        options.thesis_newton = flags.options.engine_options.thesis_newton;
       }
       if (auto err = model::Validate(kind, options)) {
         throw InputError((err->rfind("Euler substeps", 0) == 0 ? "--substeps: " : "") + *err);
@@ -141,7 +146,12 @@ void AddReplayCommand(CLI::App& app, CommandAction& action) {
         j["engine"] = cfg->engine;
         j["inputs"] = cfg->inputs_path;
         j["passes"] = r.passes.size();
-        if (kind == model::EngineKind::kThesis) j["euler_substeps"] = cfg->substeps;
+        if (kind == model::EngineKind::kThesis) {
+          j["euler_substeps"] = cfg->substeps;
+          Scenario flags = BuiltinScenario("step");
+          flags.options.engine_options = options;
+          j["thesis"] = ScenarioSettings(flags)["thesis"];
+        }
         j["engine_counters"] = EngineCountersJson(r.stats, kind);
         if (kind == model::EngineKind::kIda) {
           Scenario flags = BuiltinScenario("step");

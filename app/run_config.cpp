@@ -47,10 +47,23 @@ const std::vector<RunFlag>& RunFlags() {
   };
   static const std::vector<RunFlag> all = [] {
     std::vector<RunFlag> v = flags;
+    for (const RunFlag& f : ThesisFlags()) v.push_back(f);
     for (const RunFlag& f : IdaFlags()) v.push_back(f);
     return v;
   }();
   return all;
+}
+
+const std::vector<RunFlag>& ThesisFlags() {
+  static const std::vector<RunFlag> flags = {
+      {"--thesis-equilibrium", "thesis.equilibrium",
+       "thesis engine: newton (the listing's 2x2 Newton, default) or robust (bracketed speciation)",
+       false},
+      {"--newton-max-passes", "thesis.newton_max_passes",
+       "thesis engine: the Newton's cap; reaching it fails the run (10000; the listing has none)",
+       false},
+  };
+  return flags;
 }
 
 const std::vector<RunFlag>& IdaFlags() {
@@ -240,8 +253,12 @@ nlohmann::ordered_json SummaryJson(const RunConfig& c,
   }
   j["samples_temperature_outside_273_333_k"] = s.samples_temperature_outside_fit;
   j["influent_concentration_clips"] = s.influent_clips;
+  j["influent_flow_clips"] = s.influent_flow_clips;
   j["setpoint_clips"] = s.setpoint_clips;
+  j["target_clips"] = s.target_clips;
   j["readings_ph_outside_0_14"] = s.readings_ph_outside_0_14;
+  j["wastewater_flow_readings_nonpositive"] = s.wastewater_flow_readings_nonpositive;
+  j["base_estimates_negative"] = s.base_estimates_negative;
   j["engine_counters"] = EngineCountersJson(s.engine, sc.options.engine);
   if (s.pi_tuning) {
     nlohmann::ordered_json pi;

@@ -27,6 +27,8 @@ const std::vector<RunFlag>& RunFlags();
 
 //! The ida engine's flags (keys of [ida]), shared by `pmbc run` and `pmbc replay`.
 const std::vector<RunFlag>& IdaFlags();
+//! The thesis engine's flags (keys of [thesis]); part of RunFlags, and pmbc replay's.
+const std::vector<RunFlag>& ThesisFlags();
 
 //! The text given to a set of RunFlags.
 struct FlagValues {

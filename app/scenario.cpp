@@ -264,6 +264,28 @@ std::vector<Key> MakeKeys() {
                    [opt](Scenario& s) -> bool& { return opt(s).plant.blender; }));
   k.push_back(Num("plant", "blender_volume_l", "L", "SPEC 1.5: 100 s at 3.11 L/min", "blender volume",
                   1e-9, 1e6, [opt](Scenario& s) -> double& { return opt(s).plant.blender_volume_l; }));
+  // [thesis]: the thesis engine's settings (run.engine = "thesis" only; docs/engines.md)
+  k.push_back(Str("thesis", "equilibrium", "PMBC.BAS DataGen (newton); docs/engines.md (robust)",
+                  "newton: the thesis's 2x2 Newton with its restarts; robust: the bracketed speciation "
+                  "of the exact engine, after the same Euler step",
+                  {"newton", "robust"},
+                  [](Scenario& s, const std::string& v) {
+                    Rethrowing([&] { s.options.engine_options.thesis_equilibrium = model::ParseThesisEquilibrium(v); });
+                  },
+                  [](const Scenario& s) { return model::ToString(s.options.engine_options.thesis_equilibrium); }));
+  {
+    Key cap{.section = "thesis", .name = "newton_max_passes", .type = ValueType::kInteger,
+            .source = "DEVIATION: the listing has no cap (docs/thesis-decisions.md 9)",
+            .doc = "passes through the Newton's label 200 before the run fails (never reached in the thesis's scenarios)",
+            .min = 1, .max = 1e9};
+    cap.set = [](Scenario& s, const Value& v) {
+      s.options.engine_options.thesis_newton.max_passes = static_cast<int>(v.integer);
+    };
+    cap.get = [](const Scenario& s) {
+      return nlohmann::ordered_json(s.options.engine_options.thesis_newton.max_passes);
+    };
+    k.push_back(cap);
+  }
   // [ida]: the ida engine's settings (run.engine = "ida" only; docs/engines.md section 5)
   auto ida = [](Scenario& s) -> model::IdaOptions& { return s.options.engine_options.ida; };
   const std::string ida_src = "docs/engines.md 5";
@@ -744,7 +766,7 @@ Scenario ParseScenario(const std::string& text, const std::string& source) {
     for (const Key& k : Keys()) known_section = known_section || k.section == section;
     if (!known_section) {
       throw InputError(where + ": unknown section [" + section +
-                       "]; sections are run, influent, disturbances, plant, ida, instruments, valve, "
+                       "]; sections are run, influent, disturbances, plant, thesis, ida, instruments, valve, "
                        "controller, split, trigger, estimator, pi (docs/scenarios.md)");
     }
     for (const auto& [name_key, node] : *table) {

@@ -161,7 +161,7 @@ TEST(Batch, ResumesAfterKill9WithOnlyTheMissingCasesAndTheSameRows) {
 
 TEST(Batch, StoresFailedCasesWithTheirErrorAndGoesOn) {
   ScratchDir dir;
-  // dG = 100000 cal/mol makes the thesis engine's pH non-finite: those cases fail.
+  // dG = 100000 cal/mol (Ka ~ 1e-74) sends the thesis Newton to its cap: those cases fail.
   WriteText(dir / "fail.toml", R"(
 [study]
 name = "fail"
@@ -178,7 +178,9 @@ values = [[5000.0], [100000.0]]
   auto r = RunPmbc(dir, "batch fail.toml --db f.sqlite --jobs 2");
   EXPECT_EQ(r.exit_code, 1) << r.err;
   EXPECT_TRUE(Contains(r.out, "f.sqlite holds 4 of 4 cases: 2 ok, 2 failed"));
-  EXPECT_TRUE(Contains(r.err, "(dg=100000 seed=747) failed: the run's iae is not a finite number"));
+  EXPECT_TRUE(Contains(r.err, "(dg=100000 seed=747) failed: engine thesis: ThesisSpeciation failed "
+                             "at t = 28.6"));
+  EXPECT_TRUE(Contains(r.err, "NEWTON_MAX_PASSES"));
   EXPECT_EQ(QueryInt(dir / "f.sqlite", "SELECT count(*) FROM results WHERE status = 'failed' AND error IS NOT NULL "
                                        "AND json_extract(coordinates, '$.dg') = '100000'"),
             2);

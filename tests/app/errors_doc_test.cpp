@@ -1,6 +1,7 @@
-// docs/errors.md's table is what the program does: each row's command, run in a scratch
-// folder holding a copy of tests/data/errors, exits with the row's code, prints the row's first
-// line on standard error, and leaves no file behind.
+// docs/errors.md's tables (bad input, numerical failures) are what the program does: each row's
+// command, run in a scratch folder holding a copy of tests/data/errors, exits with the row's
+// code, prints the row's first line on standard error, and leaves no file behind.
+#include <algorithm>
 #include <filesystem>
 #include <sstream>
 #include <string>
@@ -46,12 +47,16 @@ std::vector<Row> ErrorRows() {
   std::vector<Row> rows;
   bool in_table = false;
   for (const std::string& line : cli_test::SplitLines(doc)) {
-    if (line.rfind("| input | command |", 0) == 0) {
+    // The bad-input table and the numerical-failure table.
+    if (line.rfind("| input | command |", 0) == 0 || line.rfind("| failure | command |", 0) == 0) {
       in_table = true;
       continue;
     }
     if (!in_table || line.rfind("|---", 0) == 0) continue;
-    if (line.empty() || line[0] != '|') break;
+    if (line.empty() || line[0] != '|') {
+      in_table = false;
+      continue;
+    }
     const auto c = Cells(line);
     if (c.size() < 4 || c[1].rfind("pmbc ", 0) != 0) continue;
     rows.push_back({c[1].substr(5), c[3], std::stoi(c[2])});
@@ -61,7 +66,8 @@ std::vector<Row> ErrorRows() {
 
 TEST(ErrorsDoc, EveryRowIsWhatThePmbcBinaryDoes) {
   const auto rows = ErrorRows();
-  ASSERT_GE(rows.size(), 20u);
+  ASSERT_GE(rows.size(), 25u);
+  EXPECT_GE(std::count_if(rows.begin(), rows.end(), [](const Row& r) { return r.exit_code == 1; }), 5);
   for (const Row& row : rows) {
     SCOPED_TRACE(row.command);
     cli_test::ScratchDir dir;
