@@ -12,7 +12,8 @@ int main(int argc, char** argv) {
   CLI::App app{
       "pmbc " PMBC_VERSION
       ": process-model-based control of wastewater pH, after G. L. Williams (1989).\n"
-      "Exit codes: 0 ok, 1 a run failed numerically, 2 usage or input error."};
+      "Exit codes: 0 ok, 1 a run failed numerically, 2 usage or input error, 3 batch --compare\n"
+      "found a moved number (docs/errors.md)."};
   app.require_subcommand(1);
   app.set_version_flag("--version", "pmbc " PMBC_VERSION);
   CommandAction action;

@@ -196,5 +196,33 @@ TEST(ClosedLoopFaults, TemperaturesOutsideKwsFitAreExtrapolatedAndCounted) {
   }
 }
 
+TEST(ClosedLoopFaults, ACeresFitThatFailsIsCountedAndThePreviousModelKept) {
+  // One Ceres iteration from the model in force, with no tolerance to stop on, cannot converge:
+  // the fit fails (NO_CONVERGENCE), and the controller keeps its (Af, dGf), as the thesis's
+  // controller runs on its model between fits. An outcome to count, not a run failure.
+  ClosedLoopOptions o;
+  o.controller.estimator_kind = EstimatorKind::kCeres;
+  o.controller.ceres.start = estimation::StartKind::kGiven;
+  o.controller.ceres.max_iterations = 1;
+  o.controller.ceres.function_tolerance = 0.0;
+  o.controller.ceres.gradient_tolerance = 0.0;
+  o.controller.ceres.parameter_tolerance = 0.0;
+  o.duration_s = 600.0;
+  const Trace t = RunTrace(o);
+  EXPECT_EQ(t.summary.passes, PassCount(o));
+  const FitCounts& f = t.summary.fits;
+  EXPECT_GT(f.failed, 0);
+  EXPECT_EQ(f.kept_previous, f.failed + f.on_bound + f.rank_deficient);
+  // A pass whose fit was not used leaves the model as the pass before had it.
+  int kept = 0;
+  for (std::size_t i = 1; i < t.passes.size(); ++i) {
+    if (t.passes[i].adapted && t.passes[i].af_fict == t.passes[i - 1].af_fict &&
+        t.passes[i].dg_fict == t.passes[i - 1].dg_fict) {
+      ++kept;
+    }
+  }
+  EXPECT_GE(kept, f.failed);
+}
+
 }  // namespace
 }  // namespace pmbc::control
