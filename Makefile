@@ -5,7 +5,7 @@ BUILD_DIR ?= build
 JOBS ?= 2
 CMAKE_FLAGS ?=
 
-.PHONY: all deps build run test bench fuzz clean
+.PHONY: all deps fuzz-deps build run test bench fuzz clean
 
 all: build
 
@@ -32,7 +32,10 @@ bench: build
 # are written to tests/fuzz/regressions/<target>/, where the test suite replays them.
 FUZZ_SECONDS ?= 60
 FUZZ_DIR ?= build-fuzz
-fuzz: deps
+fuzz-deps:
+	@bash scripts/install-deps.sh fuzz
+
+fuzz: fuzz-deps
 	CXX=clang++ CC=clang cmake -S . -B $(FUZZ_DIR) -DCMAKE_BUILD_TYPE=RelWithDebInfo \
 	  -DPMBC_FUZZ=ON -DPMBC_SANITIZE=ON -DPMBC_BUILD_TESTS=OFF -DPMBC_BUILD_BENCHMARKS=OFF
 	cmake --build $(FUZZ_DIR) -j$(JOBS) --target fuzz_scenario fuzz_csv fuzz_equilibrium

@@ -2,6 +2,7 @@
 # Installs the Debian 12 packages pmbc needs to build and test; only those missing.
 # Harmless to run again: it runs `apt-get update` once (only when something is
 # missing) and installs only what is not installed yet.
+# `install-deps.sh fuzz` adds clang and its runtime (libFuzzer, ASan, UBSan) for `make fuzz`.
 set -euo pipefail
 
 packages=(
@@ -12,6 +13,9 @@ packages=(
   python3 python3-matplotlib
   libsqlite3-dev
 )
+if [ "${1:-}" = "fuzz" ]; then
+  packages+=(clang libclang-rt-14-dev)
+fi
 
 missing=()
 for p in "${packages[@]}"; do
