@@ -78,6 +78,16 @@ SpeciationResult SolveSpeciationK(const Composition& c,
     result.iterations = it;
     const double h = std::pow(10.0, -p);
     const double f = ChargeBalance(c, ka, kw, h);
+    // Inside the bracket F is finite for any input whose products Ka beta, Ka gamma fit in a
+    // double; beyond that (1e195 mol/L with Ka 1e195, found by make fuzz) it overflows and the
+    // iteration would return a NaN pH: refuse such input.
+    if (!std::isfinite(f)) {
+      std::ostringstream os;
+      os << "SolveSpeciation: the charge balance overflows at pH " << p << " for Ka = " << ka
+         << " mol/L, Kw = " << kw << " (mol/L)^2 and weak acid " << c.weak_acid << ", salt "
+         << c.salt << " mol/L; the input is outside the range double precision can solve";
+      throw std::invalid_argument(os.str());
+    }
     // F increases with h, so it decreases with p.
     if (f > 0.0) {
       p_lo = p;
@@ -86,7 +96,9 @@ SpeciationResult SolveSpeciationK(const Composition& c,
     }
     // Newton in p: dF/dp = dF/dh * dh/dp = -ln(10) h dF/dh.
     const double dfdp = -kLn10 * h * ChargeBalanceSlope(c, ka, kw, h);
-    const double newton_step = -f / dfdp;
+    // A slope that over- or underflows gives no Newton step: bisect (never for chemistry).
+    const double newton_step = std::isfinite(dfdp) && dfdp != 0.0 ? -f / dfdp : 0.0;
+    const bool newton_usable = std::isfinite(dfdp) && dfdp != 0.0;
     // |F| below the rounding error of its own evaluation: its sign and the Newton step are
     // noise, so iterating on would only let p drift (unbuffered mixtures near pH 7 did so
     // until max_iterations). The error bound of F counts each term once:
@@ -97,13 +109,14 @@ SpeciationResult SolveSpeciationK(const Composition& c,
     // A converged Newton step is applied before stopping, even when rounding puts p + step
     // on the bracket's end (p already equals that end after the update above): the
     // bracket is then only clamped, never used to replace the step by a bisection.
-    if (f == 0.0 || std::abs(f) <= f_noise || std::abs(newton_step) <= options.ph_tolerance) {
+    if (f == 0.0 || std::abs(f) <= f_noise ||
+        (newton_usable && std::abs(newton_step) <= options.ph_tolerance)) {
       p = std::clamp(p + newton_step, p_lo, p_hi);
       result.status = SpeciationStatus::kConverged;
       break;
     }
     double p_next = p + newton_step;
-    if (!(p_next > p_lo && p_next < p_hi)) p_next = 0.5 * (p_lo + p_hi);  // bisect
+    if (!newton_usable || !(p_next > p_lo && p_next < p_hi)) p_next = 0.5 * (p_lo + p_hi);  // bisect
     p = p_next;
     if (p_hi - p_lo <= 4.0 * kMachineEpsilon * std::max(1.0, std::abs(p))) {
       result.status = SpeciationStatus::kConverged;

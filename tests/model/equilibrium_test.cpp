@@ -11,6 +11,7 @@
 #include <limits>
 #include <random>
 #include <sstream>
+#include <string>
 #include <stdexcept>
 #include <vector>
 
@@ -397,6 +398,20 @@ TEST(Speciation, ThrowsOnNegativeOrNonFiniteInput) {
   EXPECT_THROW((void)SolveSpeciation(ok, inf, 298.0), std::invalid_argument);
   for (double bad_t : {0.0, -298.0, nan, inf}) {
     EXPECT_THROW((void)SolveSpeciation(ok, 5000.0, bad_t), std::invalid_argument);
+  }
+}
+
+TEST(Speciation, RefusesInputWhoseChargeBalanceOverflows) {
+  // Found by make fuzz (tests/fuzz/regressions/equilibrium/crash-d4fcfe8c...): Ka beta = 8e389
+  // overflows, F is -inf at every pH of the (finite) bracket, and the solver returned a NaN pH.
+  const double big = 8.908746793437033e+194;
+  const Composition c{.weak_acid = big, .strong_acid = big, .salt = big, .base = big};
+  try {
+    (void)SolveSpeciationK(c, big, 8.755884315063377e-42);
+    ADD_FAILURE() << "no std::invalid_argument";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("the charge balance overflows"), std::string::npos)
+        << e.what();
   }
 }
 
