@@ -4,11 +4,14 @@
 
 #include <algorithm>
 #include <atomic>
+#include <bit>
 #include <chrono>
 #include <condition_variable>
+#include <cstdint>
 #include <deque>
 #include <memory>
 #include <mutex>
+#include <stdexcept>
 #include <string>
 #include <thread>
 
@@ -34,15 +37,71 @@ std::string CoordinatesJson(const StudyPoint& p) {
   return j.dump();
 }
 
-struct Outcome {
-  ResultRow row;
-  TimingRow timing;
+// The wire format of a CaseOutcome: a version byte, then every field in declaration order.
+// Integers are 8 bytes little-endian (two's complement), doubles their IEEE 754 bits as such
+// an integer, strings a length and their bytes, optionals a presence byte and the value.
+constexpr unsigned char kWireVersion = 1;
+
+class Writer {
+ public:
+  void U64(std::uint64_t v) {
+    for (int k = 0; k < 8; ++k) out_ += static_cast<char>((v >> (8 * k)) & 0xff);
+  }
+  void I64(std::int64_t v) { U64(static_cast<std::uint64_t>(v)); }
+  void F64(double v) { U64(std::bit_cast<std::uint64_t>(v)); }
+  void Byte(unsigned char b) { out_ += static_cast<char>(b); }
+  void Str(const std::string& s) {
+    U64(s.size());
+    out_ += s;
+  }
+  std::string Take() { return std::move(out_); }
+
+ private:
+  std::string out_;
 };
 
-// Runs one case on its own: its own scenario and random stream, so the result does not
-// depend on which thread runs it or when.
-Outcome RunCase(const Study& st, const StudyCase& c, int worker, int jobs) {
-  Outcome o;
+class Reader {
+ public:
+  explicit Reader(std::string_view in) : in_(in) {}
+  std::uint64_t U64() {
+    Need(8);
+    std::uint64_t v = 0;
+    for (int k = 0; k < 8; ++k) v |= static_cast<std::uint64_t>(static_cast<unsigned char>(in_[at_ + k])) << (8 * k);
+    at_ += 8;
+    return v;
+  }
+  std::int64_t I64() { return static_cast<std::int64_t>(U64()); }
+  double F64() { return std::bit_cast<double>(U64()); }
+  unsigned char Byte() {
+    Need(1);
+    return static_cast<unsigned char>(in_[at_++]);
+  }
+  std::string Str() {
+    const std::uint64_t n = U64();
+    Need(n);
+    std::string s(in_.substr(at_, n));
+    at_ += n;
+    return s;
+  }
+  void End() const {
+    if (at_ != in_.size()) Fail("has " + std::to_string(in_.size() - at_) + " bytes after its end");
+  }
+
+ private:
+  void Need(std::uint64_t n) const {
+    if (n > in_.size() - at_) Fail("is cut short at byte " + std::to_string(at_));
+  }
+  [[noreturn]] void Fail(const std::string& what) const {
+    throw std::runtime_error("a case outcome of " + std::to_string(in_.size()) + " bytes " + what);
+  }
+  std::string_view in_;
+  std::size_t at_ = 0;
+};
+
+}  // namespace
+
+CaseOutcome RunCase(const Study& st, const StudyCase& c, int worker, int jobs) {
+  CaseOutcome o;
   ResultRow& r = o.row;
   const StudyPoint& p = st.points[static_cast<std::size_t>(c.point)];
   r.case_id = c.id;
@@ -87,23 +146,96 @@ Outcome RunCase(const Study& st, const StudyCase& c, int worker, int jobs) {
   return o;
 }
 
-}  // namespace
+std::string EncodeOutcome(const CaseOutcome& o) {
+  Writer w;
+  w.Byte(kWireVersion);
+  const ResultRow& r = o.row;
+  w.Str(r.case_id);
+  w.I64(r.case_index);
+  w.Str(r.case_label);
+  w.Str(r.coordinates);
+  w.I64(r.seed_index);
+  w.I64(r.seed);
+  w.Str(r.rng);
+  w.Byte(r.ok ? 1 : 0);
+  w.Str(r.error);
+  w.Str(r.pmbc_version);
+  w.U64(r.measures.size());
+  for (const std::optional<double>& m : r.measures) {
+    w.Byte(m ? 1 : 0);
+    if (m) w.F64(*m);
+  }
+  w.Str(r.settings);
+  w.Str(r.summary);
+  const TimingRow& t = o.timing;
+  w.Str(t.case_id);
+  w.F64(t.wall_s);
+  w.F64(t.cpu_s);
+  w.F64(t.plant_s);
+  w.I64(t.worker);
+  w.I64(t.jobs);
+  return w.Take();
+}
+
+CaseOutcome DecodeOutcome(std::string_view bytes) {
+  Reader in(bytes);
+  if (const unsigned char v = in.Byte(); v != kWireVersion) {
+    throw std::runtime_error("a case outcome of wire version " + std::to_string(v) + ", not " +
+                             std::to_string(kWireVersion) + ": every rank must run the same pmbc-mpi");
+  }
+  CaseOutcome o;
+  ResultRow& r = o.row;
+  r.case_id = in.Str();
+  r.case_index = in.I64();
+  r.case_label = in.Str();
+  r.coordinates = in.Str();
+  r.seed_index = in.I64();
+  r.seed = in.I64();
+  r.rng = in.Str();
+  r.ok = in.Byte() != 0;
+  r.error = in.Str();
+  r.pmbc_version = in.Str();
+  const std::uint64_t n = in.U64();
+  if (n > bytes.size()) throw std::runtime_error("a case outcome claims " + std::to_string(n) + " measures");
+  for (std::uint64_t k = 0; k < n; ++k) {
+    if (in.Byte()) r.measures.emplace_back(in.F64());
+    else r.measures.emplace_back(std::nullopt);
+  }
+  r.settings = in.Str();
+  r.summary = in.Str();
+  TimingRow& t = o.timing;
+  t.case_id = in.Str();
+  t.wall_s = in.F64();
+  t.cpu_s = in.F64();
+  t.plant_s = in.F64();
+  t.worker = static_cast<int>(in.I64());
+  t.jobs = static_cast<int>(in.I64());
+  in.End();
+  return o;
+}
+
+void OutcomeStore::Store(const CaseOutcome& o) {
+  db_.Insert(o.row, o.timing);  // one transaction per result
+  ++stored_;
+  if (!o.row.ok) ++failed_;
+  progress_.Update(stored_, failed_);
+}
 
 // Runs `todo` on `jobs` threads; the calling thread stores each result as it comes.
 int RunStudyCases(const Study& st, const std::vector<const StudyCase*>& todo, int jobs, ResultsDb& db,
                   Progress& progress) {
-  int failed = 0;
+  OutcomeStore store(db, progress);
   std::atomic<std::size_t> next{0};
   std::atomic<bool> stop{false};
   std::mutex mu;
   std::condition_variable ready;
-  std::deque<Outcome> done;
+  std::deque<CaseOutcome> done;
   auto work = [&](int worker) {
     for (;;) {
       if (stop.load()) return;
       const std::size_t k = next.fetch_add(1);
       if (k >= todo.size()) return;
-      Outcome o = RunCase(st, *todo[k], worker, jobs);
+      CaseOutcome o = RunCase(st, *todo[k], worker, jobs);
       {
         std::lock_guard<std::mutex> lock(mu);
         done.push_back(std::move(o));
@@ -115,16 +247,13 @@ int RunStudyCases(const Study& st, const std::vector<const StudyCase*>& todo, in
   const int n = std::min<int>(jobs, static_cast<int>(todo.size()));
   for (int w = 0; w < n; ++w) threads.emplace_back(work, w);
   try {
-    for (std::size_t stored = 0; stored < todo.size();) {
+    while (static_cast<std::size_t>(store.stored()) < todo.size()) {
       std::unique_lock<std::mutex> lock(mu);
       ready.wait(lock, [&] { return !done.empty(); });
-      Outcome o = std::move(done.front());
+      const CaseOutcome o = std::move(done.front());
       done.pop_front();
       lock.unlock();
-      db.Insert(o.row, o.timing);  // one transaction per result
-      ++stored;
-      if (!o.row.ok) ++failed;
-      progress.Update(static_cast<int>(stored), failed);
+      store.Store(o);
     }
   } catch (...) {
     stop = true;
@@ -132,7 +261,7 @@ int RunStudyCases(const Study& st, const std::vector<const StudyCase*>& todo, in
     throw;
   }
   for (std::thread& t : threads) t.join();
-  return failed;
+  return store.failed();
 }
 
 }  // namespace pmbc::app
