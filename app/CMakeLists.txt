@@ -12,6 +12,7 @@ add_library(pmbc_app
   estimation_io.cpp
   inputs_csv.cpp
   batch_runner.cpp
+  batch_command.cpp
   cmd_batch.cpp
   cmd_reproduce.cpp
   cmd_report.cpp
@@ -37,3 +38,4 @@ target_compile_definitions(pmbc_app PUBLIC PMBC_VERSION="${PROJECT_VERSION}"
 
 add_executable(pmbc main.cpp)
 target_link_libraries(pmbc PRIVATE pmbc_app)
+

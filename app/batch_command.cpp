@@ -1,0 +1,189 @@
+#include "batch_command.hpp"
+
+#include <cstdint>
+#include <cstdio>
+#include <iostream>
+#include <set>
+#include <sstream>
+
+#include "cli_error.hpp"
+#include "model/random.hpp"
+#include "report.hpp"
+
+namespace pmbc::app {
+namespace {
+
+constexpr std::size_t kFailuresListed = 10;
+
+}  // namespace
+
+void AddBatchFlags(CLI::App& sub, BatchConfig& cfg, bool threads) {
+  sub.add_option("study", cfg.study, "the study file (TOML, docs/batch.md)")->required();
+  sub.add_option("--db",
+                 cfg.db,
+                 "results db (SQLite; created, or resumed when it holds this study); "
+                 "without it the results are kept in memory only");
+  if (threads)
+    sub.add_option("--jobs,-j", cfg.jobs, "threads running cases")->capture_default_str();
+  sub.add_option("--progress",
+                 cfg.progress,
+                 "auto (a bar when stderr is a terminal, else a line per 10 %), bar, lines or none")
+      ->capture_default_str();
+  sub.add_flag("--retry-failed",
+               cfg.retry_failed,
+               "drop the failed cases stored in --db and run them again");
+  sub.add_flag(
+      "--list", cfg.list, "print the study's cases as CSV (id, coordinates, seed) and run nothing");
+  sub.add_option(
+      "--compare",
+      cfg.compare,
+      "golden CSV (pmbc report --per-case --csv) to compare with; exit 3 when a number moved");
+  sub.add_option(
+         "--tolerance", cfg.tolerance, "per-measure tolerances, e.g. iae=abs:1e-3,default=rel:1e-9")
+      ->capture_default_str();
+}
+
+void FinishBatchFlags(CLI::App& sub, BatchConfig& cfg) {
+  cfg.tolerance_given = sub.count("--tolerance") > 0;
+}
+
+BatchPlan ReadBatch(const BatchConfig& cfg) {
+  BatchPlan plan;
+  plan.cfg = cfg;
+  plan.progress_mode = ParseProgressMode(cfg.progress);
+  if (cfg.tolerance_given && cfg.compare.empty()) {
+    throw InputError("--tolerance applies only with --compare GOLDEN.csv");
+  }
+  plan.tolerances = ParseTolerances(cfg.tolerance);
+  plan.study = LoadStudyFile(cfg.study);
+  if (!cfg.compare.empty())
+    plan.golden = ReadCsvFile(cfg.compare);  // read before the work, to fail early
+  return plan;
+}
+
+std::string CaseListCsv(const Study& st) {
+  std::ostringstream os;
+  std::vector<std::string> header = {"case_id", "case_index"};
+  for (const std::string& c : st.CoordinateNames()) header.push_back(c);
+  for (const char* c : {"seed_index", "seed", "rng"}) header.push_back(c);
+  WriteCsvRow(os, header);
+  for (const StudyCase& c : st.cases) {
+    std::vector<std::string> cells = {c.id, std::to_string(c.index)};
+    for (const auto& [name, label] : st.points[static_cast<std::size_t>(c.point)].coordinates)
+      cells.push_back(label);
+    cells.push_back(std::to_string(c.seed_index));
+    cells.push_back(std::to_string(st.seeds[static_cast<std::size_t>(c.seed_index)]));
+    cells.push_back(model::ToString(st.rng));
+    WriteCsvRow(os, cells);
+  }
+  return os.str();
+}
+
+void OpenBatchDb(BatchPlan& plan) {
+  const BatchConfig& cfg = plan.cfg;
+  const Study& st = plan.study;
+  plan.db_name = cfg.db.empty() ? "memory (no --db)" : cfg.db;
+  plan.db = std::make_unique<ResultsDb>(cfg.db.empty() ? ":memory:" : cfg.db);
+  plan.record = StudyRecord{.name = st.name,
+                            .hash = st.hash,
+                            .pmbc_version = PMBC_VERSION,
+                            .case_count = static_cast<std::int64_t>(st.cases.size()),
+                            .design = st.Design().dump(),
+                            .study_file = cfg.study,
+                            .study_text = st.text};
+  ResultsDb& db = *plan.db;
+  if (const auto stored = db.ReadStudy()) {
+    if (stored->hash != st.hash) {
+      throw InputError(cfg.db + " holds the results of study '" + stored->name + "' (" +
+                       std::to_string(stored->case_count) + " cases, hash " + stored->hash +
+                       ", from " + stored->study_file + "), not of this study '" + st.name + "' (" +
+                       std::to_string(st.cases.size()) + " cases, hash " + st.hash +
+                       "): its cases or settings differ; give a new --db to start afresh");
+    }
+    if (stored->pmbc_version != PMBC_VERSION) {
+      throw InputError(cfg.db + " was made by pmbc " + stored->pmbc_version +
+                       ", this is pmbc " PMBC_VERSION
+                       "; results of two versions are not mixed: give a new --db");
+    }
+  } else {
+    db.WriteStudy(plan.record);
+  }
+  if (cfg.retry_failed) plan.retried = db.DeleteFailed();
+  const std::set<std::string> have = db.CaseIds();
+  plan.todo.clear();
+  for (const StudyCase& c : st.cases) {
+    if (!have.count(c.id)) plan.todo.push_back(&c);
+  }
+}
+
+std::string BatchStartLine(const BatchPlan& plan, const std::string& runners) {
+  const Study& st = plan.study;
+  std::string seeds;
+  for (std::size_t k = 0; k < st.seeds.size() && k < 6; ++k)
+    seeds += (k ? ", " : "") + std::to_string(st.seeds[k]);
+  if (st.seeds.size() > 6) seeds += ", ... (" + std::to_string(st.seeds.size()) + " seeds)";
+  std::ostringstream os;
+  os << "pmbc batch: study " << st.name << ": " << st.cases.size() << " cases (" << st.points.size()
+     << " settings x seeds " << seeds << ", " << model::ToString(st.rng) << "); "
+     << (st.cases.size() - plan.todo.size()) << " already in " << plan.db_name
+     << (plan.retried ? " (" + std::to_string(plan.retried) + " failed cases dropped to retry)"
+                      : std::string())
+     << ", " << plan.todo.size() << " to run with " << runners << "\n";
+  return os.str();
+}
+
+int ReportBatch(BatchPlan& plan, double wall_s) {
+  const Study& st = plan.study;
+  const std::vector<ResultRow> rows = plan.db->ReadResults();
+  int ok = 0, failed = 0;
+  std::vector<const ResultRow*> failures;
+  for (const ResultRow& r : rows) {
+    if (r.ok) {
+      ++ok;
+    } else {
+      ++failed;
+      failures.push_back(&r);
+    }
+  }
+  const std::size_t ran = plan.todo.size();
+  char rate[64];
+  std::snprintf(
+      rate, sizeof rate, "%.3g s (%.3g cases/s)", wall_s, wall_s > 0 ? ran / wall_s : 0.0);
+  std::cout << "pmbc batch: ran " << ran << " cases in " << rate << "; " << plan.db_name
+            << " holds " << rows.size() << " of " << st.cases.size() << " cases: " << ok << " ok, "
+            << failed << " failed\n";
+  const ReportDesign design = ParseDesign(plan.record);
+  for (std::size_t k = 0; k < failures.size() && k < kFailuresListed; ++k) {
+    std::string where;
+    const auto coords = RowCoordinates(design, *failures[k]);
+    for (std::size_t c = 0; c < coords.size(); ++c)
+      where += design.coordinates[c] + "=" + coords[c] + " ";
+    std::cerr << "pmbc batch: case " << failures[k]->case_id << " (" << where
+              << "seed=" << failures[k]->seed << ") failed: " << failures[k]->error << "\n";
+  }
+  if (failures.size() > kFailuresListed) {
+    std::cerr << "pmbc batch: ... and " << failures.size() - kFailuresListed
+              << " more failed cases (pmbc report DB --per-case lists them)\n";
+  }
+
+  if (plan.golden) {
+    const Comparison cmp = CompareGolden(design, rows, *plan.golden, plan.tolerances);
+    std::cout << "pmbc batch: compared " << cmp.golden_cases << " golden cases ("
+              << cmp.compared_numbers << " values) from " << plan.cfg.compare << " within "
+              << plan.tolerances.Text() << ": " << cmp.moved.size() << " moved";
+    if (cmp.not_in_golden > 0)
+      std::cout << "; " << cmp.not_in_golden << " cases of the study are not in it";
+    if (ran < st.cases.size()) {
+      std::cout << "; " << st.cases.size() - ran << " results were stored in " << plan.db_name
+                << " before this run (give a new --db to rerun them all)";
+    }
+    std::cout << "\n";
+    if (!cmp.moved.empty()) {
+      std::cout << MovedTable(cmp);
+      return kExitRegression;
+    }
+  }
+  return failed > 0 ? kExitFailed : kExitOk;
+}
+
+}  // namespace pmbc::app
