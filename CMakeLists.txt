@@ -22,6 +22,7 @@ option(PMBC_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer
 option(PMBC_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(PMBC_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(PMBC_FUZZ "Build the libFuzzer targets (clang only; see `make fuzz`)" OFF)
+option(PMBC_MPI "Build pmbc-mpi, the batch runner over MPI ranks (scripts/install-deps.sh --mpi; make test-mpi)" OFF)
 
 # Byte-identical output within one build: no fused multiply-add contraction,
 # no fast-math, no -march=native.
@@ -44,6 +45,10 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(tomlplusplus 3 REQUIRED)
 find_package(SQLite3 REQUIRED)
 find_package(Threads REQUIRED)
+if(PMBC_MPI)
+  set(MPI_CXX_SKIP_MPICXX ON)  # the C API only, not the deprecated C++ bindings
+  find_package(MPI REQUIRED COMPONENTS CXX)
+endif()
 
 add_subdirectory(src)
 add_subdirectory(app)

@@ -39,3 +39,9 @@ target_compile_definitions(pmbc_app PUBLIC PMBC_VERSION="${PROJECT_VERSION}"
 add_executable(pmbc main.cpp)
 target_link_libraries(pmbc PRIVATE pmbc_app)
 
+# The MPI runner of `pmbc batch` (docs/batch.md): a separate executable, so that pmbc itself
+# needs no MPI.
+if(PMBC_MPI)
+  add_executable(pmbc-mpi batch_mpi.cpp)
+  target_link_libraries(pmbc-mpi PRIVATE pmbc_app MPI::MPI_CXX)
+endif()

@@ -2,8 +2,20 @@
 # Installs the Debian 12 packages pmbc needs to build and test; only those missing.
 # Harmless to run again: it runs `apt-get update` once (only when something is
 # missing) and installs only what is not installed yet.
-# `install-deps.sh fuzz` adds clang and its runtime (libFuzzer, ASan, UBSan) for `make fuzz`.
+#   bash scripts/install-deps.sh          the plain build (no MPI)
+#   bash scripts/install-deps.sh fuzz     and clang and its runtime (libFuzzer, ASan, UBSan), for `make fuzz`
+#   bash scripts/install-deps.sh --mpi    and OpenMPI, for pmbc-mpi (cmake -DPMBC_MPI=ON; make test-mpi)
 set -euo pipefail
+
+with_fuzz=0
+with_mpi=0
+for arg in "$@"; do
+  case "$arg" in
+    fuzz) with_fuzz=1 ;;
+    --mpi) with_mpi=1 ;;
+    *) echo "install-deps.sh: unknown argument '$arg' (fuzz or --mpi)" >&2; exit 2 ;;
+  esac
+done
 
 packages=(
   build-essential cmake pkg-config
@@ -13,8 +25,13 @@ packages=(
   python3 python3-matplotlib
   libsqlite3-dev
 )
-if [ "${1:-}" = "fuzz" ]; then
+if [ "$with_fuzz" -eq 1 ]; then
   packages+=(clang libclang-rt-14-dev)
+fi
+# The MPI runner of pmbc batch (pmbc-mpi) only: Debian's OpenMPI.
+mpi_packages=(libopenmpi-dev openmpi-bin)
+if [ "$with_mpi" -eq 1 ]; then
+  packages+=("${mpi_packages[@]}")
 fi
 
 missing=()
