@@ -2,11 +2,12 @@
 #   make run   installs what is missing, builds, and runs the main job
 #   make test  installs what is missing, builds, and runs the whole test suite
 #   make bench regenerates benchmarks/RESULTS.md (accuracy and speed of the engines)
+#   make test-mpi  installs OpenMPI when missing, builds pmbc-mpi (build-mpi), runs its tests
 BUILD_DIR ?= build
 JOBS ?= 2
 CMAKE_FLAGS ?=
 
-.PHONY: all deps fuzz-deps build run test bench fuzz clean
+.PHONY: all deps deps-mpi fuzz-deps build mpi run test test-mpi bench fuzz clean
 
 all: build
 
@@ -31,6 +32,19 @@ test: build
 bench: deps $(BUILD_DIR)/CMakeCache.txt
 	@bash scripts/bench.sh $(BUILD_DIR) $(JOBS)
 
+# The MPI runner: a separate Release build with -DPMBC_MPI=ON (no benchmarks), only what
+# its tests need, and only the tests labelled mpi (pmbc-mpi under mpirun against pmbc).
+MPI_BUILD_DIR ?= build-mpi
+deps-mpi:
+	@bash scripts/install-deps.sh --mpi
+
+mpi: deps-mpi
+	cmake -S . -B $(MPI_BUILD_DIR) -DCMAKE_BUILD_TYPE=Release -DPMBC_MPI=ON -DPMBC_BUILD_BENCHMARKS=OFF $(CMAKE_FLAGS)
+	cmake --build $(MPI_BUILD_DIR) -j$(JOBS) --target pmbc pmbc-mpi mpi_tests
+
+test-mpi: mpi
+	cd $(MPI_BUILD_DIR) && ctest --output-on-failure -L mpi
+
 # Fuzzing: each libFuzzer target for FUZZ_SECONDS (clang, ASan + UBSan). Inputs that crash
 # are written to tests/fuzz/regressions/<target>/, where the test suite replays them.
 FUZZ_SECONDS ?= 60
@@ -51,4 +65,4 @@ fuzz: fuzz-deps
 	done
 
 clean:
-	rm -rf $(BUILD_DIR)
+	rm -rf $(BUILD_DIR) $(MPI_BUILD_DIR)
