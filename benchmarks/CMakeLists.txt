@@ -15,3 +15,7 @@ endforeach()
 # The paired closed loops build their runs as `pmbc run` does (app/scenario.hpp) and use
 # app/stats.hpp for the intervals.
 target_link_libraries(accuracy_paired_engines PRIVATE pmbc_app)
+
+# bm_batch times the batch's pieces (app/batch_runner.hpp, app/results_db.hpp): it needs the app library.
+target_link_libraries(bm_batch PRIVATE pmbc_app)
+target_compile_definitions(bm_batch PRIVATE PMBC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
