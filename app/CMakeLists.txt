@@ -1,5 +1,6 @@
 add_library(pmbc_app
   atomic_file.cpp
+  cli_error.cpp
   csv.cpp
   cmd_speciate.cpp
   cmd_titrate.cpp

@@ -193,25 +193,15 @@ void Coordinate(const BatchPlan& plan,
 
 int RunRank0(const BatchConfig& cfg, int size) {
   std::optional<BatchPlan> plan;
-  int code = kRun;
-  try {
+  int code = RunReportingErrors("pmbc-mpi", [&] {
     plan = ReadBatch(cfg);
     if (cfg.list) {
       std::cout << CaseListCsv(plan->study) << std::flush;
-      code = kExitOk;
-    } else {
-      OpenBatchDb(*plan);
+      return static_cast<int>(kExitOk);
     }
-  } catch (const InputError& e) {
-    std::cerr << "pmbc-mpi: error: " << e.what() << "\n";
-    code = kExitUsage;
-  } catch (const std::invalid_argument& e) {
-    std::cerr << "pmbc-mpi: error: " << e.what() << "\n";
-    code = kExitUsage;
-  } catch (const std::exception& e) {
-    std::cerr << "pmbc-mpi: failed: " << e.what() << "\n";
-    code = kExitFailed;
-  }
+    OpenBatchDb(*plan);
+    return kRun;
+  });
   BroadcastCode(code);
   if (code != kRun) return code;
   std::string identity = plan->study.hash + " " PMBC_VERSION;
@@ -239,22 +229,13 @@ int RunRank0(const BatchConfig& cfg, int size) {
   progress.Finish();
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  try {
-    if (errors.empty()) {
-      code = ReportBatch(*plan, wall);
-    } else {
-      for (const std::string& e : errors) std::cerr << "pmbc-mpi: error: " << e << "\n";
-      std::cout << "pmbc batch: stopped after " << store.stored() << " of " << plan->todo.size()
-                << " cases; rerun to resume once every rank reads the same study\n";
-      code = kExitUsage;
-    }
-  } catch (const InputError& e) {
-    std::cerr << "pmbc-mpi: error: " << e.what() << "\n";
-    code = kExitUsage;
-  } catch (const std::exception& e) {
-    std::cerr << "pmbc-mpi: failed: " << e.what() << "\n";
-    code = kExitFailed;
-  }
+  code = RunReportingErrors("pmbc-mpi", [&] {
+    if (errors.empty()) return ReportBatch(*plan, wall);
+    for (const std::string& e : errors) std::cerr << "pmbc-mpi: error: " << e << "\n";
+    std::cout << "pmbc batch: stopped after " << store.stored() << " of " << plan->todo.size()
+              << " cases; rerun to resume once every rank reads the same study\n";
+    return static_cast<int>(kExitUsage);
+  });
   std::cout << std::flush;
   return BroadcastCode(code);
 }

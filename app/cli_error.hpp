@@ -1,6 +1,7 @@
 // Errors of the command line and their exit codes.
 #pragma once
 
+#include <functional>
 #include <stdexcept>
 #include <string>
 
@@ -19,5 +20,10 @@ class InputError : public std::runtime_error {
  public:
   explicit InputError(const std::string& message) : std::runtime_error(message) {}
 };
+
+//! Runs `action` and returns its exit code. An exception it throws is reported on standard
+//! error as "PROGRAM: error: ..." (InputError, std::invalid_argument: exit code 2) or
+//! "PROGRAM: failed: ..." (any other std::exception: exit code 1).
+[[nodiscard]] int RunReportingErrors(const char* program, const std::function<int()>& action);
 
 }  // namespace pmbc::app

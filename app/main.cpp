@@ -1,5 +1,4 @@
 // pmbc: process-model-based control of wastewater pH (Williams 1989), the command line.
-#include <exception>
 #include <iostream>
 
 #include <CLI/CLI.hpp>
@@ -44,16 +43,5 @@ int main(int argc, char** argv) {
     return kExitUsage;
   }
   if (!action) return kExitUsage;
-  try {
-    return action();
-  } catch (const InputError& e) {
-    std::cerr << "pmbc: error: " << e.what() << "\n";
-    return kExitUsage;
-  } catch (const std::invalid_argument& e) {
-    std::cerr << "pmbc: error: " << e.what() << "\n";
-    return kExitUsage;
-  } catch (const std::exception& e) {
-    std::cerr << "pmbc: failed: " << e.what() << "\n";
-    return kExitFailed;
-  }
+  return RunReportingErrors("pmbc", action);
 }
