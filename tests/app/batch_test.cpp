@@ -3,29 +3,29 @@
 // and ends with the rows of an uninterrupted run; failed cases are stored and the batch
 // goes on; a db of another study is refused; the golden comparison passes on the test
 // suite's golden set and catches a deliberately moved number (exit 3 and the listing).
-#include <fcntl.h>
 #include <signal.h>
-#include <sqlite3.h>
 #include <sys/wait.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
-#include <filesystem>
 #include <string>
 #include <thread>
-#include <vector>
 
 #include <gtest/gtest.h>
 
+#include "batch_test_util.hpp"
 #include "cli_test_util.hpp"
 #include "measures.hpp"
-#include "results_db.hpp"
 
 namespace pmbc::app {
 namespace {
 
-namespace fs = std::filesystem;
+using batch_test::CountRows;
+using batch_test::Dump;
+using batch_test::ExpectWholeRows;
+using batch_test::kLargeCases;
+using batch_test::kLargeStudy;
+using batch_test::QueryInt;
 using cli_test::Contains;
 using cli_test::ReadText;
 using cli_test::RunPmbc;
@@ -33,68 +33,6 @@ using cli_test::ScratchDir;
 using cli_test::WriteText;
 
 const std::string kSource = PMBC_SOURCE_DIR;
-
-std::string Dump(const fs::path& db) { return ResultsDb::OpenExisting(db.string())->DumpResults(); }
-
-// Rows of the results table, or -1 while it does not exist yet (read-only, beside the writer).
-int CountRows(const fs::path& db) {
-  sqlite3* h = nullptr;
-  int n = -1;
-  if (sqlite3_open_v2(db.c_str(), &h, SQLITE_OPEN_READONLY, nullptr) == SQLITE_OK) {
-    sqlite3_stmt* s = nullptr;
-    if (sqlite3_prepare_v2(h, "SELECT count(*) FROM results", -1, &s, nullptr) == SQLITE_OK &&
-        sqlite3_step(s) == SQLITE_ROW) {
-      n = sqlite3_column_int(s, 0);
-    }
-    sqlite3_finalize(s);
-  }
-  sqlite3_close(h);
-  return n;
-}
-
-int QueryInt(const fs::path& db, const std::string& sql) {
-  sqlite3* h = nullptr;
-  int n = -1;
-  if (sqlite3_open_v2(db.c_str(), &h, SQLITE_OPEN_READONLY, nullptr) == SQLITE_OK) {
-    sqlite3_stmt* s = nullptr;
-    if (sqlite3_prepare_v2(h, sql.c_str(), -1, &s, nullptr) == SQLITE_OK && sqlite3_step(s) == SQLITE_ROW) {
-      n = sqlite3_column_int(s, 0);
-    }
-    sqlite3_finalize(s);
-  }
-  sqlite3_close(h);
-  return n;
-}
-
-// Starts `pmbc args...` in dir.work() in the background, its output thrown away.
-pid_t Spawn(const ScratchDir& dir, const std::vector<std::string>& args) {
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    if (::chdir(dir.work().c_str()) != 0) ::_exit(127);
-    const int null_fd = ::open("/dev/null", O_WRONLY);
-    ::dup2(null_fd, STDOUT_FILENO);
-    ::dup2(null_fd, STDERR_FILENO);
-    std::vector<char*> argv;
-    argv.push_back(const_cast<char*>("pmbc"));
-    for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    ::execv(PMBC_EXE, argv.data());
-    ::_exit(127);
-  }
-  return pid;
-}
-
-// 300 cases (5 K2 values x 60 PCG64 seeds), 1800 s each: about 1.2 s on one thread.
-constexpr const char* kLargeStudy = R"(
-[study]
-name = "large"
-base = "step"
-seeds = {count = 60, master = 3}
-measures = ["iae", "iae_true"]
-[[axis]]
-key = "k2"
-values = [0.01, 0.014, 0.02, 0.03, 0.04]
-)";
 
 TEST(Batch, Table65GivesTheSameResultsTableWithOneAndTwoJobs) {
   ScratchDir dir;
@@ -124,7 +62,8 @@ TEST(Batch, Table65GivesTheSameResultsTableWithOneAndTwoJobs) {
 TEST(Batch, ResumesAfterKill9WithOnlyTheMissingCasesAndTheSameRows) {
   ScratchDir dir;
   WriteText(dir / "large.toml", kLargeStudy);
-  const pid_t pid = Spawn(dir, {"batch", "large.toml", "--db", "killed.sqlite", "--jobs", "1"});
+  const pid_t pid =
+      batch_test::Spawn(dir, PMBC_EXE, {"batch", "large.toml", "--db", "killed.sqlite", "--jobs", "1"});
   ASSERT_GT(pid, 0);
   int seen = -1;
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
@@ -139,20 +78,16 @@ TEST(Batch, ResumesAfterKill9WithOnlyTheMissingCasesAndTheSameRows) {
   ASSERT_TRUE(WIFSIGNALED(status)) << "the batch ended before it was killed";
   const int stored = CountRows(dir / "killed.sqlite");
   ASSERT_GE(stored, 10);
-  ASSERT_LT(stored, 300) << "the batch finished before it was killed; nothing to resume";
-  // Only whole rows: each with its timing, none half-written.
-  EXPECT_EQ(QueryInt(dir / "killed.sqlite", "SELECT count(*) FROM timings"), stored);
-  EXPECT_EQ(QueryInt(dir / "killed.sqlite",
-                     "SELECT count(*) FROM results WHERE status = 'ok' AND summary IS NOT NULL AND iae IS NOT NULL"),
-            stored);
+  ASSERT_LT(stored, kLargeCases) << "the batch finished before it was killed; nothing to resume";
+  ExpectWholeRows(dir / "killed.sqlite", stored);
 
   const auto resumed = RunPmbc(dir, "batch large.toml --db killed.sqlite --jobs 2");
   ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
   EXPECT_TRUE(Contains(resumed.out, std::to_string(stored) + " already in killed.sqlite, " +
-                                        std::to_string(300 - stored) + " to run with 2 jobs"));
+                                        std::to_string(kLargeCases - stored) + " to run with 2 jobs"));
   EXPECT_TRUE(Contains(resumed.out, "holds 300 of 300 cases: 300 ok, 0 failed"));
   EXPECT_EQ(QueryInt(dir / "killed.sqlite", "SELECT count(*) FROM timings WHERE jobs = 1"), stored);
-  EXPECT_EQ(QueryInt(dir / "killed.sqlite", "SELECT count(*) FROM timings WHERE jobs = 2"), 300 - stored);
+  EXPECT_EQ(QueryInt(dir / "killed.sqlite", "SELECT count(*) FROM timings WHERE jobs = 2"), kLargeCases - stored);
 
   const auto whole = RunPmbc(dir, "batch large.toml --db whole.sqlite --jobs 2 --progress none");
   ASSERT_EQ(whole.exit_code, 0) << whole.err;

@@ -127,19 +127,25 @@ inline CsvText ReadCsvText(const std::filesystem::path& path) {
   return t;
 }
 
-//! Runs `pmbc <args>` in dir.work() through the shell; `args` is pasted into the command
-//! line as it is (quote it yourself).
-inline RunResult RunPmbc(const ScratchDir& dir, const std::string& args) {
+//! Runs the shell command line `command` in dir.work(), its standard output and error
+//! captured; `command` is pasted as it is (quote it yourself).
+inline RunResult RunInWork(const ScratchDir& dir, const std::string& command) {
   const auto out_path = dir.root() / "stdout.txt";
   const auto err_path = dir.root() / "stderr.txt";
-  const std::string command = "cd '" + dir.work().string() + "' && '" PMBC_EXE "' " + args + " >'" +
-                              out_path.string() + "' 2>'" + err_path.string() + "'";
-  const int status = std::system(command.c_str());
+  const std::string line = "cd '" + dir.work().string() + "' && " + command + " >'" +
+                           out_path.string() + "' 2>'" + err_path.string() + "'";
+  const int status = std::system(line.c_str());
   RunResult r;
   r.exit_code = (status != -1 && WIFEXITED(status)) ? WEXITSTATUS(status) : -1;
   r.out = ReadText(out_path);
   r.err = ReadText(err_path);
   return r;
+}
+
+//! Runs `pmbc <args>` in dir.work() through the shell; `args` is pasted into the command
+//! line as it is (quote it yourself).
+inline RunResult RunPmbc(const ScratchDir& dir, const std::string& args) {
+  return RunInWork(dir, "'" PMBC_EXE "' " + args);
 }
 
 }  // namespace pmbc::app::cli_test

@@ -5,10 +5,8 @@
 // rank), leave only whole rows and resume with only the missing cases to the rows of an
 // uninterrupted threaded run; an input error is reported once, by rank 0, with exit code 2
 // from mpirun; a rank that reads another study stops the run with exit code 2 and says which.
-#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
-#include <sqlite3.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -24,16 +22,23 @@
 #include <utility>
 #include <vector>
 
+#include "batch_test_util.hpp"
 #include "cli_test_util.hpp"
 #include "measures.hpp"
-#include "results_db.hpp"
 
 namespace pmbc::app {
 namespace {
 
 namespace fs = std::filesystem;
+using batch_test::CountRows;
+using batch_test::Dump;
+using batch_test::ExpectWholeRows;
+using batch_test::kLargeCases;
+using batch_test::kLargeStudy;
+using batch_test::QueryInt;
 using cli_test::Contains;
 using cli_test::ReadText;
+using cli_test::RunInWork;
 using cli_test::RunPmbc;
 using cli_test::RunResult;
 using cli_test::ScratchDir;
@@ -49,69 +54,32 @@ std::vector<std::string> MpirunFlags() {
   return flags;
 }
 
-std::string MpirunCommand(int ranks) {
+// "'mpirun' FLAGS", quoted for the shell.
+std::string Mpirun() {
   std::string cmd = "'" PMBC_MPIEXEC "'";
   for (const std::string& f : MpirunFlags()) cmd += " " + f;
-  return cmd + " -np " + std::to_string(ranks) + " '" PMBC_MPI_EXE "'";
+  return cmd;
+}
+
+std::string MpirunCommand(int ranks) {
+  return Mpirun() + " -np " + std::to_string(ranks) + " '" PMBC_MPI_EXE "'";
 }
 
 // Runs `mpirun -np RANKS pmbc-mpi ARGS` in dir.work() (ARGS pasted as they are).
 RunResult RunMpi(const ScratchDir& dir, int ranks, const std::string& args) {
-  const auto out_path = dir.root() / "mpi-stdout.txt";
-  const auto err_path = dir.root() / "mpi-stderr.txt";
-  const std::string command = "cd '" + dir.work().string() + "' && " + MpirunCommand(ranks) + " " +
-                              args + " >'" + out_path.string() + "' 2>'" + err_path.string() +
-                              "' </dev/null";
-  const int status = std::system(command.c_str());
-  RunResult r;
-  r.exit_code = (status != -1 && WIFEXITED(status)) ? WEXITSTATUS(status) : -1;
-  r.out = ReadText(out_path);
-  r.err = ReadText(err_path);
-  return r;
+  return RunInWork(dir, MpirunCommand(ranks) + " " + args + " </dev/null");
 }
 
-std::string Dump(const fs::path& db) { return ResultsDb::OpenExisting(db.string())->DumpResults(); }
-
-// The first column of the first row of `sql`, or -1 (read-only, beside a writer).
-int QueryInt(const fs::path& db, const std::string& sql) {
-  sqlite3* h = nullptr;
-  int n = -1;
-  if (sqlite3_open_v2(db.c_str(), &h, SQLITE_OPEN_READONLY, nullptr) == SQLITE_OK) {
-    sqlite3_stmt* s = nullptr;
-    if (sqlite3_prepare_v2(h, sql.c_str(), -1, &s, nullptr) == SQLITE_OK &&
-        sqlite3_step(s) == SQLITE_ROW) {
-      n = sqlite3_column_int(s, 0);
-    }
-    sqlite3_finalize(s);
-  }
-  sqlite3_close(h);
-  return n;
-}
-
-int CountRows(const fs::path& db) { return QueryInt(db, "SELECT count(*) FROM results"); }
-
-// Starts `mpirun -np RANKS pmbc-mpi ARGS...` in dir.work() in the background, output thrown away.
+// Starts `mpirun -np RANKS pmbc-mpi ARGS...` in dir.work() in the background, output thrown
+// away.
 pid_t SpawnMpi(const ScratchDir& dir, int ranks, const std::vector<std::string>& args) {
-  std::vector<std::string> all = {PMBC_MPIEXEC};
-  for (const std::string& f : MpirunFlags()) all.push_back(f);
+  std::vector<std::string> all = MpirunFlags();
   for (const std::string& a :
-       {std::string("-np"), std::to_string(ranks), std::string(PMBC_MPI_EXE)})
+       {std::string("-np"), std::to_string(ranks), std::string(PMBC_MPI_EXE)}) {
     all.push_back(a);
-  for (const std::string& a : args) all.push_back(a);
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    if (::chdir(dir.work().c_str()) != 0) ::_exit(127);
-    const int null_fd = ::open("/dev/null", O_RDWR);
-    ::dup2(null_fd, STDIN_FILENO);
-    ::dup2(null_fd, STDOUT_FILENO);
-    ::dup2(null_fd, STDERR_FILENO);
-    std::vector<char*> argv;
-    for (const std::string& a : all) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    ::execv(PMBC_MPIEXEC, argv.data());
-    ::_exit(127);
   }
-  return pid;
+  for (const std::string& a : args) all.push_back(a);
+  return batch_test::Spawn(dir, PMBC_MPIEXEC, all);
 }
 
 // The ranks mpirun `launcher` started on this machine: its children (from /proc), with
@@ -150,19 +118,6 @@ bool Gone(pid_t pid) {
   return close != std::string::npos && close + 2 < line.size() && line[close + 2] == 'Z';
 }
 
-// 300 cases (5 K2 values x 60 PCG64 seeds), 1800 s each: about 1.2 s of one core.
-constexpr const char* kLargeStudy = R"(
-[study]
-name = "large"
-base = "step"
-seeds = {count = 60, master = 3}
-measures = ["iae", "iae_true"]
-[[axis]]
-key = "k2"
-values = [0.01, 0.014, 0.02, 0.03, 0.04]
-)";
-constexpr int kLargeCases = 300;
-
 // Starts the large study under mpirun with 3 ranks, waits until the db holds at least
 // `rows` rows, calls `kill` with mpirun's pid and its ranks, and waits until mpirun and the
 // ranks are gone. Returns the rows stored then.
@@ -191,15 +146,6 @@ int StartAndKill(const ScratchDir& dir, const std::string& db, int rows, Kill ki
     EXPECT_TRUE(Gone(pid)) << "rank " << rank << " (pid " << pid << ") outlived its job";
   }
   return CountRows(dir / db);
-}
-
-// Only whole rows: each with its timing and its measures.
-void ExpectWholeRows(const fs::path& db, int stored) {
-  EXPECT_EQ(QueryInt(db, "SELECT count(*) FROM timings"), stored);
-  EXPECT_EQ(QueryInt(db,
-                     "SELECT count(*) FROM results WHERE status = 'ok' AND summary IS NOT NULL AND "
-                     "iae IS NOT NULL"),
-            stored);
 }
 
 TEST(MpiBatch, Table65GivesTheResultsTableOfOneJobWithTwoAndThreeRanks) {
@@ -323,21 +269,16 @@ TEST(MpiBatch, ARankThatReadsAnotherStudyStopsTheRunWithExitCode2) {
   fs::create_directory(dir / "b");
   WriteText(dir / "a" / "s.toml", small);
   WriteText(dir / "b" / "s.toml", small + "\n[set]\nvalve.kc = 21.0\n");
-  std::string cmd = "cd '" + dir.work().string() + "' && '" PMBC_MPIEXEC "'";
-  for (const std::string& f : MpirunFlags()) cmd += " " + f;
+  // mpirun's MPMD form: rank 0 in folder a, rank 1 in folder b.
   const std::string args =
       " batch s.toml --db '" + (dir / "r.sqlite").string() + "' --progress none";
-  cmd +=
-      " -np 1 --wdir a '" PMBC_MPI_EXE "'" + args + " : -np 1 --wdir b '" PMBC_MPI_EXE "'" + args;
-  cmd += " >'" + (dir.root() / "o.txt").string() + "' 2>'" + (dir.root() / "e.txt").string() +
-         "' </dev/null";
-  const int status = std::system(cmd.c_str());
-  ASSERT_TRUE(WIFEXITED(status));
-  EXPECT_EQ(WEXITSTATUS(status), 2);
-  const std::string err = ReadText(dir.root() / "e.txt");
-  EXPECT_TRUE(Contains(err, "pmbc-mpi: error: rank 1 on "));
-  EXPECT_TRUE(Contains(err, "the study file or its scenario files differ between nodes"));
-  EXPECT_TRUE(Contains(ReadText(dir.root() / "o.txt"), "stopped after 0 of 4 cases"));
+  const std::string cmd = Mpirun() + " -np 1 --wdir a '" PMBC_MPI_EXE "'" + args +
+                          " : -np 1 --wdir b '" PMBC_MPI_EXE "'" + args;
+  const RunResult r = RunInWork(dir, cmd + " </dev/null");
+  EXPECT_EQ(r.exit_code, 2) << r.out << r.err;
+  EXPECT_TRUE(Contains(r.err, "pmbc-mpi: error: rank 1 on "));
+  EXPECT_TRUE(Contains(r.err, "the study file or its scenario files differ between nodes"));
+  EXPECT_TRUE(Contains(r.out, "stopped after 0 of 4 cases"));
   EXPECT_EQ(CountRows(dir / "r.sqlite"), 0);
 }
 
