@@ -6,14 +6,17 @@
 #include <atomic>
 #include <bit>
 #include <chrono>
+#include <concepts>
 #include <condition_variable>
 #include <cstdint>
 #include <deque>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -37,7 +40,7 @@ std::string CoordinatesJson(const StudyPoint& p) {
   return j.dump();
 }
 
-// The wire format of a CaseOutcome: a version byte, then every field in declaration order.
+// The wire format of a CaseOutcome: a version byte, then every field in WireFields' order.
 // Integers are 8 bytes little-endian (two's complement), doubles their IEEE 754 bits as such
 // an integer, strings a length and their bytes, optionals a presence byte and the value.
 constexpr unsigned char kWireVersion = 1;
@@ -47,12 +50,23 @@ class Writer {
   void U64(std::uint64_t v) {
     for (int k = 0; k < 8; ++k) out_ += static_cast<char>((v >> (8 * k)) & 0xff);
   }
-  void I64(std::int64_t v) { U64(static_cast<std::uint64_t>(v)); }
-  void F64(double v) { U64(std::bit_cast<std::uint64_t>(v)); }
+  template <std::integral T>
+  void Int(T v) {
+    U64(static_cast<std::uint64_t>(static_cast<std::int64_t>(v)));
+  }
+  void Real(double v) { U64(std::bit_cast<std::uint64_t>(v)); }
   void Byte(unsigned char b) { out_ += static_cast<char>(b); }
-  void Str(const std::string& s) {
+  void Flag(bool b) { Byte(b ? 1 : 0); }
+  void Text(const std::string& s) {
     U64(s.size());
     out_ += s;
+  }
+  void Measures(const std::vector<std::optional<double>>& measures) {
+    U64(measures.size());
+    for (const std::optional<double>& m : measures) {
+      Flag(m.has_value());
+      if (m) Real(*m);
+    }
   }
   std::string Take() { return std::move(out_); }
 
@@ -70,18 +84,33 @@ class Reader {
     at_ += 8;
     return v;
   }
-  std::int64_t I64() { return static_cast<std::int64_t>(U64()); }
-  double F64() { return std::bit_cast<double>(U64()); }
+  template <std::integral T>
+  void Int(T& v) {
+    v = static_cast<T>(static_cast<std::int64_t>(U64()));
+  }
+  void Real(double& v) { v = std::bit_cast<double>(U64()); }
   unsigned char Byte() {
     Need(1);
     return static_cast<unsigned char>(in_[at_++]);
   }
-  std::string Str() {
+  void Flag(bool& b) { b = Byte() != 0; }
+  void Text(std::string& s) {
     const std::uint64_t n = U64();
     Need(n);
-    std::string s(in_.substr(at_, n));
+    s.assign(in_.substr(at_, n));
     at_ += n;
-    return s;
+  }
+  void Measures(std::vector<std::optional<double>>& measures) {
+    const std::uint64_t n = U64();
+    if (n > in_.size()) Fail("claims " + std::to_string(n) + " measures");
+    measures.clear();
+    for (std::uint64_t k = 0; k < n; ++k) {
+      bool present = false;
+      Flag(present);
+      double v = 0.0;
+      if (present) Real(v);
+      measures.push_back(present ? std::optional<double>(v) : std::nullopt);
+    }
   }
   void End() const {
     if (at_ != in_.size()) Fail("has " + std::to_string(in_.size() - at_) + " bytes after its end");
@@ -97,6 +126,34 @@ class Reader {
   std::string_view in_;
   std::size_t at_ = 0;
 };
+
+// Every field of a CaseOutcome in wire order, written by a Writer or read by a Reader: one
+// list, so encoding and decoding cannot disagree. `Outcome` is CaseOutcome or const
+// CaseOutcome.
+template <typename Io, typename Outcome>
+void WireFields(Io& io, Outcome& o) {
+  auto& r = o.row;
+  io.Text(r.case_id);
+  io.Int(r.case_index);
+  io.Text(r.case_label);
+  io.Text(r.coordinates);
+  io.Int(r.seed_index);
+  io.Int(r.seed);
+  io.Text(r.rng);
+  io.Flag(r.ok);
+  io.Text(r.error);
+  io.Text(r.pmbc_version);
+  io.Measures(r.measures);
+  io.Text(r.settings);
+  io.Text(r.summary);
+  auto& t = o.timing;
+  io.Text(t.case_id);
+  io.Real(t.wall_s);
+  io.Real(t.cpu_s);
+  io.Real(t.plant_s);
+  io.Int(t.worker);
+  io.Int(t.jobs);
+}
 
 }  // namespace
 
@@ -149,31 +206,7 @@ CaseOutcome RunCase(const Study& st, const StudyCase& c, int worker, int jobs) {
 std::string EncodeOutcome(const CaseOutcome& o) {
   Writer w;
   w.Byte(kWireVersion);
-  const ResultRow& r = o.row;
-  w.Str(r.case_id);
-  w.I64(r.case_index);
-  w.Str(r.case_label);
-  w.Str(r.coordinates);
-  w.I64(r.seed_index);
-  w.I64(r.seed);
-  w.Str(r.rng);
-  w.Byte(r.ok ? 1 : 0);
-  w.Str(r.error);
-  w.Str(r.pmbc_version);
-  w.U64(r.measures.size());
-  for (const std::optional<double>& m : r.measures) {
-    w.Byte(m ? 1 : 0);
-    if (m) w.F64(*m);
-  }
-  w.Str(r.settings);
-  w.Str(r.summary);
-  const TimingRow& t = o.timing;
-  w.Str(t.case_id);
-  w.F64(t.wall_s);
-  w.F64(t.cpu_s);
-  w.F64(t.plant_s);
-  w.I64(t.worker);
-  w.I64(t.jobs);
+  WireFields(w, o);
   return w.Take();
 }
 
@@ -184,32 +217,7 @@ CaseOutcome DecodeOutcome(std::string_view bytes) {
                              std::to_string(kWireVersion) + ": every rank must run the same pmbc-mpi");
   }
   CaseOutcome o;
-  ResultRow& r = o.row;
-  r.case_id = in.Str();
-  r.case_index = in.I64();
-  r.case_label = in.Str();
-  r.coordinates = in.Str();
-  r.seed_index = in.I64();
-  r.seed = in.I64();
-  r.rng = in.Str();
-  r.ok = in.Byte() != 0;
-  r.error = in.Str();
-  r.pmbc_version = in.Str();
-  const std::uint64_t n = in.U64();
-  if (n > bytes.size()) throw std::runtime_error("a case outcome claims " + std::to_string(n) + " measures");
-  for (std::uint64_t k = 0; k < n; ++k) {
-    if (in.Byte()) r.measures.emplace_back(in.F64());
-    else r.measures.emplace_back(std::nullopt);
-  }
-  r.settings = in.Str();
-  r.summary = in.Str();
-  TimingRow& t = o.timing;
-  t.case_id = in.Str();
-  t.wall_s = in.F64();
-  t.cpu_s = in.F64();
-  t.plant_s = in.F64();
-  t.worker = static_cast<int>(in.I64());
-  t.jobs = static_cast<int>(in.I64());
+  WireFields(in, o);
   in.End();
   return o;
 }
