@@ -1,5 +1,6 @@
 add_library(pmbc_app
   atomic_file.cpp
+  cli_error.cpp
   csv.cpp
   cmd_speciate.cpp
   cmd_titrate.cpp
@@ -12,6 +13,7 @@ add_library(pmbc_app
   estimation_io.cpp
   inputs_csv.cpp
   batch_runner.cpp
+  batch_command.cpp
   cmd_batch.cpp
   cmd_reproduce.cpp
   cmd_report.cpp
@@ -37,3 +39,10 @@ target_compile_definitions(pmbc_app PUBLIC PMBC_VERSION="${PROJECT_VERSION}"
 
 add_executable(pmbc main.cpp)
 target_link_libraries(pmbc PRIVATE pmbc_app)
+
+# The MPI runner of `pmbc batch` (docs/batch.md): a separate executable, so that pmbc itself
+# needs no MPI.
+if(PMBC_MPI)
+  add_executable(pmbc-mpi batch_mpi.cpp)
+  target_link_libraries(pmbc-mpi PRIVATE pmbc_app MPI::MPI_CXX)
+endif()
