@@ -48,6 +48,8 @@ test-mpi: mpi
 # Fuzzing: each libFuzzer target for FUZZ_SECONDS (clang, ASan + UBSan). Inputs that crash
 # are written to tests/fuzz/regressions/<target>/, where the test suite replays them.
 FUZZ_SECONDS ?= 60
+# Extra libFuzzer flags, e.g. FUZZ_FLAGS='-seed=1 -runs=100000' for a repeatable run (CI's).
+FUZZ_FLAGS ?=
 FUZZ_DIR ?= build-fuzz
 fuzz-deps:
 	@bash scripts/install-deps.sh fuzz
@@ -59,7 +61,7 @@ fuzz: fuzz-deps
 	@for t in scenario csv equilibrium; do \
 	  mkdir -p $(FUZZ_DIR)/corpus/$$t; \
 	  echo "== fuzz_$$t for $(FUZZ_SECONDS) s"; \
-	  $(FUZZ_DIR)/tests/fuzz/fuzz_$$t -max_total_time=$(FUZZ_SECONDS) -print_final_stats=1 \
+	  $(FUZZ_DIR)/tests/fuzz/fuzz_$$t -max_total_time=$(FUZZ_SECONDS) -print_final_stats=1 $(FUZZ_FLAGS) \
 	    -artifact_prefix=tests/fuzz/regressions/$$t/ $(FUZZ_DIR)/corpus/$$t tests/fuzz/regressions/$$t \
 	    || exit 1; \
 	done
