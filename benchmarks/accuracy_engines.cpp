@@ -39,11 +39,7 @@ Recording Record(std::int64_t seed, model::EngineKind engine) {
   model::QBasicRandom rng(static_cast<double>(seed));
   Recording r;
   control::RunClosedLoop(o, rng, [&r](const control::PassRecord& p) {
-    model::MixerInputs in;
-    in.influent = p.influent;
-    in.base_flow_1_lpm = p.base_flow_1_lpm;
-    in.base_flow_2_lpm = p.base_flow_2_lpm;
-    r.inputs.push_back(in);
+    r.inputs.push_back(control::MixerInputsOf(p));
     r.ph.push_back(p.ph);
   });
   return r;

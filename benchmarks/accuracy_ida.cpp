@@ -36,11 +36,7 @@ std::vector<model::MixerInputs> Record(std::int64_t seed, bool blender = false) 
   model::QBasicRandom rng(static_cast<double>(seed));
   std::vector<model::MixerInputs> v;
   control::RunClosedLoop(o, rng, [&v](const control::PassRecord& p) {
-    model::MixerInputs in;
-    in.influent = p.influent;
-    in.base_flow_1_lpm = p.base_flow_1_lpm;
-    in.base_flow_2_lpm = p.base_flow_2_lpm;
-    v.push_back(in);
+    v.push_back(control::MixerInputsOf(p));
   });
   return v;
 }

@@ -105,11 +105,7 @@ std::vector<model::MixerInputs> RecordStepLoop() {
   model::QBasicRandom rng(747.0);
   std::vector<model::MixerInputs> v;
   control::RunClosedLoop(o, rng, [&v](const control::PassRecord& p) {
-    model::MixerInputs in;
-    in.influent = p.influent;
-    in.base_flow_1_lpm = p.base_flow_1_lpm;
-    in.base_flow_2_lpm = p.base_flow_2_lpm;
-    v.push_back(in);
+    v.push_back(control::MixerInputsOf(p));
   });
   return v;
 }

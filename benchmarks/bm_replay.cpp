@@ -26,11 +26,7 @@ std::vector<model::MixerInputs> RecordStep(model::EngineKind engine) {
   control::ClosedLoopOptions o;
   o.engine = engine;
   control::RunClosedLoop(o, rng, [&v](const control::PassRecord& r) {
-    model::MixerInputs in;
-    in.influent = r.influent;
-    in.base_flow_1_lpm = r.base_flow_1_lpm;
-    in.base_flow_2_lpm = r.base_flow_2_lpm;
-    v.push_back(in);
+    v.push_back(control::MixerInputsOf(r));
   });
   return v;
 }
@@ -45,11 +41,7 @@ const std::vector<model::MixerInputs>& StepInputs() {
     std::vector<model::MixerInputs> v;
     model::QBasicRandom rng(747.0);
     control::RunClosedLoop({}, rng, [&v](const control::PassRecord& r) {
-      model::MixerInputs in;
-      in.influent = r.influent;
-      in.base_flow_1_lpm = r.base_flow_1_lpm;
-      in.base_flow_2_lpm = r.base_flow_2_lpm;
-      v.push_back(in);
+      v.push_back(control::MixerInputsOf(r));
     });
     return v;
   }();

@@ -73,6 +73,15 @@ struct PassRecord {
   bool adapted = false;                //!< the estimator ran in this pass
 };
 
+//! The mixers' inputs during the pass `r`: what an open-loop replay of the run steps with.
+inline model::MixerInputs MixerInputsOf(const PassRecord& r) {
+  model::MixerInputs in;
+  in.influent = r.influent;
+  in.base_flow_1_lpm = r.base_flow_1_lpm;
+  in.base_flow_2_lpm = r.base_flow_2_lpm;
+  return in;
+}
+
 //! Measures of a whole run.
 struct ClosedLoopSummary {
   int passes = 0;

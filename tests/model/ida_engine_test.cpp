@@ -35,11 +35,7 @@ const std::vector<MixerInputs>& StepInputs(bool blender = false) {
   QBasicRandom rng(747.0);
   std::vector<MixerInputs> v;
   control::RunClosedLoop(o, rng, [&v](const control::PassRecord& r) {
-    MixerInputs in;
-    in.influent = r.influent;
-    in.base_flow_1_lpm = r.base_flow_1_lpm;
-    in.base_flow_2_lpm = r.base_flow_2_lpm;
-    v.push_back(in);
+    v.push_back(control::MixerInputsOf(r));
   });
   return cache.emplace(blender, std::move(v)).first->second;
 }

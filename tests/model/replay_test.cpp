@@ -29,11 +29,7 @@ Recording Record(std::int64_t seed, EngineKind engine, bool blender = false) {
   QBasicRandom rng(static_cast<double>(seed));
   Recording r;
   control::RunClosedLoop(o, rng, [&r](const control::PassRecord& p) {
-    MixerInputs in;
-    in.influent = p.influent;
-    in.base_flow_1_lpm = p.base_flow_1_lpm;
-    in.base_flow_2_lpm = p.base_flow_2_lpm;
-    r.inputs.push_back(in);
+    r.inputs.push_back(control::MixerInputsOf(p));
     r.ph.push_back(p.ph);
     r.ph_blend.push_back(p.ph_blend);
   });

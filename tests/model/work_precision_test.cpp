@@ -49,11 +49,7 @@ Inputs StepLoopWindow() {
   QBasicRandom rng(747.0);
   std::vector<MixerInputs> all;
   control::RunClosedLoop(o, rng, [&all](const control::PassRecord& p) {
-    MixerInputs in;
-    in.influent = p.influent;
-    in.base_flow_1_lpm = p.base_flow_1_lpm;
-    in.base_flow_2_lpm = p.base_flow_2_lpm;
-    all.push_back(in);
+    all.push_back(control::MixerInputsOf(p));
   });
   constexpr std::size_t kFirst = 2070, kCount = 50;  // 414 s / 0.2 s, 10 s
   const ReplayResult exact = Replay(std::span(all).first(kFirst), EngineKind::kExact, {});
