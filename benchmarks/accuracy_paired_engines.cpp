@@ -19,7 +19,6 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <limits>
 #include <memory>
 #include <sstream>
@@ -27,6 +26,7 @@
 #include <thread>
 #include <vector>
 
+#include "atomic_file.hpp"
 #include "control/closed_loop.hpp"
 #include "model/random.hpp"
 #include "scenario.hpp"
@@ -97,14 +97,9 @@ std::string G(double v) {
   return b;
 }
 
+// Whole or not at all (app/atomic_file.hpp).
 void Write(const std::filesystem::path& path, const std::string& text) {
-  const std::filesystem::path tmp = path.string() + ".tmp";
-  {
-    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    f << text;
-    if (!f) throw std::runtime_error("cannot write " + tmp.string());
-  }
-  std::filesystem::rename(tmp, path);
+  app::WriteFileAtomically(path.string(), [&text](std::ostream& out) { out << text; });
 }
 
 int Usage(const std::string& msg) {

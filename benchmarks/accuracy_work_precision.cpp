@@ -37,7 +37,6 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <limits>
 #include <optional>
@@ -45,6 +44,7 @@
 #include <string>
 #include <vector>
 
+#include "atomic_file.hpp"
 #include "control/closed_loop.hpp"
 #include "model/equilibrium.hpp"
 #include "model/exact_mixer.hpp"
@@ -465,14 +465,9 @@ void WritePlant(std::ostream& os, const std::vector<Case>& cases) {
   }
 }
 
+// Whole or not at all (app/atomic_file.hpp).
 void Write(const std::filesystem::path& path, const std::string& text) {
-  const std::filesystem::path tmp = path.string() + ".tmp";
-  {
-    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    f << text;
-    if (!f) throw std::runtime_error("cannot write " + tmp.string());
-  }
-  std::filesystem::rename(tmp, path);
+  app::WriteFileAtomically(path.string(), [&text](std::ostream& out) { out << text; });
 }
 
 int Usage(const char* msg) {
