@@ -144,13 +144,15 @@ double CpuNow() {
 
 volatile double g_sink = 0.0;
 
-// CPU time of one replay of the case through the method, plant only (engine Steps, nothing
+// CPU time of one replay of the case through the engine, plant only (engine Steps, nothing
 // stored): the minimum over repetitions, repeated until 0.3 s in all (at most 30).
-std::pair<double, int> TimeReplay(const Case& c, const Method& m) {
+std::pair<double, int> TimeReplay(const Case& c,
+                                  model::EngineKind kind,
+                                  const model::EngineOptions& options) {
   std::vector<double> t;
   double total = 0.0;
   while (t.empty() || (total < 0.3 && t.size() < 30)) {
-    const auto engine = model::MakeEngine(m.kind(), c.params, c.initial, m.options());
+    const auto engine = model::MakeEngine(kind, c.params, c.initial, options);
     double sink = 0.0;
     const double t0 = CpuNow();
     for (const model::MixerInputs& in : c.inputs) sink += engine->Step(in).ph[2];
@@ -162,21 +164,11 @@ std::pair<double, int> TimeReplay(const Case& c, const Method& m) {
   return {*std::min_element(t.begin(), t.end()), static_cast<int>(t.size())};
 }
 
-double TimeExact(const Case& c) {
-  std::vector<double> t;
-  double total = 0.0;
-  while (t.empty() || (total < 0.3 && t.size() < 30)) {
-    const auto engine = model::MakeEngine(model::EngineKind::kExact, c.params, c.initial);
-    double sink = 0.0;
-    const double t0 = CpuNow();
-    for (const model::MixerInputs& in : c.inputs) sink += engine->Step(in).ph[2];
-    const double dt = CpuNow() - t0;
-    g_sink = g_sink + sink;
-    t.push_back(dt);
-    total += dt;
-  }
-  return *std::min_element(t.begin(), t.end());
+std::pair<double, int> TimeReplay(const Case& c, const Method& m) {
+  return TimeReplay(c, m.kind(), m.options());
 }
+
+double TimeExact(const Case& c) { return TimeReplay(c, model::EngineKind::kExact, {}).first; }
 
 std::string G(double v) {
   char b[40];

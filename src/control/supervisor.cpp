@@ -5,6 +5,20 @@
 #include <stdexcept>
 
 namespace pmbc::control {
+namespace {
+
+// The base flow set point clipped to [0, max] [PMBC.BAS Sprvsr]; `clipped` is set when it was.
+void ClipSetpoint(double& setpoint_lpm, double max_lpm, bool& clipped) {
+  if (setpoint_lpm < 0.0) {
+    setpoint_lpm = 0.0;
+    clipped = true;
+  } else if (setpoint_lpm > max_lpm) {
+    setpoint_lpm = max_lpm;
+    clipped = true;
+  }
+}
+
+}  // namespace
 
 std::optional<std::string> Validate(const GmcOptions& o) {
   if (!(o.period_s > 0.0)) return "gmc period must be > 0 s";
@@ -108,13 +122,7 @@ ControllerStep Supervisor::Step(double time_s,
       ebfsp_ = ratio_ * eafcf;
       // The set point's clip to [0, max] as at the control instants: with the wastewater flow
       // reading near zero (a flow-meter bias) the ratio action could ask for a negative flow.
-      if (ebfsp_ < 0.0) {
-        ebfsp_ = 0.0;
-        step.setpoint_clipped = true;
-      } else if (ebfsp_ > o_.base_flow_max_lpm) {
-        ebfsp_ = o_.base_flow_max_lpm;
-        step.setpoint_clipped = true;
-      }
+      ClipSetpoint(ebfsp_, o_.base_flow_max_lpm, step.setpoint_clipped);
     }
     Snapshot(step);
     return step;
@@ -140,13 +148,7 @@ ControllerStep Supervisor::Step(double time_s,
   const double obfsp = ebfsp_;
   ebfsp_ = estimation::SteadyStateBaseFlow(phss_, acid_, ssinv);
   const double delbfsp = std::abs(ebfsp_ - obfsp);
-  if (ebfsp_ < 0.0) {
-    ebfsp_ = 0.0;
-    step.setpoint_clipped = true;
-  } else if (ebfsp_ > o_.base_flow_max_lpm) {
-    ebfsp_ = o_.base_flow_max_lpm;
-    step.setpoint_clipped = true;
-  }
+  ClipSetpoint(ebfsp_, o_.base_flow_max_lpm, step.setpoint_clipped);
   ratio_ = ebfsp_ / eafcf;
 
   if (ShouldParameterize(in, delbfsp)) {
