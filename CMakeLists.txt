@@ -23,6 +23,9 @@ option(PMBC_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(PMBC_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(PMBC_FUZZ "Build the libFuzzer targets (clang only; see `make fuzz`)" OFF)
 option(PMBC_MPI "Build pmbc-mpi, the batch runner over MPI ranks (scripts/install-deps.sh --mpi; make test-mpi)" OFF)
+set(PMBC_PYTHON AUTO CACHE STRING
+    "The Python module pmbc (docs/python.md): AUTO when pybind11 and numpy are found, ON, OFF; off with PMBC_SANITIZE")
+set_property(CACHE PMBC_PYTHON PROPERTY STRINGS AUTO ON OFF)
 
 # Byte-identical output within one build: no fused multiply-add contraction,
 # no fast-math, no -march=native.
@@ -31,10 +34,14 @@ add_compile_options(-Wall -Wextra -Wpedantic -ffp-contract=off -fno-math-errno)
 if(PMBC_WERROR)
   add_compile_options(-Werror)
 endif()
+# The sanitizer flags are named once: src/CMakeLists.txt also puts them on the installed
+# libraries' interface, so that a program built against a sanitized pmbc links.
+set(PMBC_SANITIZE_COMPILE_OPTIONS
+    -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+set(PMBC_SANITIZE_LINK_OPTIONS -fsanitize=address,undefined)
 if(PMBC_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
-                      -fno-sanitize-recover=undefined)
-  add_link_options(-fsanitize=address,undefined)
+  add_compile_options(${PMBC_SANITIZE_COMPILE_OPTIONS})
+  add_link_options(${PMBC_SANITIZE_LINK_OPTIONS})
 endif()
 
 find_package(SUNDIALS 6.4 REQUIRED COMPONENTS ida nvecserial sunmatrixdense sunlinsoldense)
@@ -50,8 +57,13 @@ if(PMBC_MPI)
   find_package(MPI REQUIRED COMPONENTS CXX)
 endif()
 
+include(GNUInstallDirs)
 add_subdirectory(src)
 add_subdirectory(app)
+# A sanitizer-built extension cannot load into the interpreter: no module with PMBC_SANITIZE.
+if(PMBC_PYTHON AND NOT PMBC_SANITIZE)
+  add_subdirectory(python)
+endif()
 
 if(PMBC_BUILD_TESTS)
   enable_testing()

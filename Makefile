@@ -7,7 +7,7 @@ BUILD_DIR ?= build
 JOBS ?= 2
 CMAKE_FLAGS ?=
 
-.PHONY: all deps deps-mpi fuzz-deps build mpi run test test-mpi bench fuzz clean
+.PHONY: all deps deps-mpi fuzz-deps build mpi run test test-mpi bench fuzz format format-check clean
 
 all: build
 
@@ -65,6 +65,13 @@ fuzz: fuzz-deps
 	    -artifact_prefix=tests/fuzz/regressions/$$t/ $(FUZZ_DIR)/corpus/$$t tests/fuzz/regressions/$$t \
 	    || exit 1; \
 	done
+
+# Formatting: every C++ file with the repository's .clang-format (CI runs format-check).
+format: deps
+	@bash scripts/format.sh
+
+format-check: deps
+	@bash scripts/format.sh --check
 
 clean:
 	rm -rf $(BUILD_DIR) $(MPI_BUILD_DIR)

@@ -1,48 +1,35 @@
-add_library(pmbc_app
-  atomic_file.cpp
+# app: the command line only (flags, subcommands, the progress bar, exit codes). The work is
+# done by the libraries under src/.
+add_library(pmbc_cli STATIC
+  batch_command.cpp
   cli_error.cpp
-  csv.cpp
-  cmd_speciate.cpp
-  cmd_titrate.cpp
-  cmd_plot.cpp
-  cmd_run.cpp
-  cmd_scenario_keys.cpp
-  cmd_replay.cpp
+  cmd_batch.cpp
   cmd_estimate.cpp
   cmd_estimator_study.cpp
-  estimation_io.cpp
-  inputs_csv.cpp
-  batch_runner.cpp
-  batch_command.cpp
-  cmd_batch.cpp
-  cmd_reproduce.cpp
+  cmd_plot.cpp
+  cmd_replay.cpp
   cmd_report.cpp
-  golden.cpp
-  measures.cpp
+  cmd_reproduce.cpp
+  cmd_run.cpp
+  cmd_scenario_keys.cpp
+  cmd_speciate.cpp
+  cmd_titrate.cpp
+  flag_values.cpp
   progress.cpp
-  report.cpp
-  results_db.cpp
-  stats.cpp
-  study.cpp
-  reproduction.cpp
-  reproduction_page.cpp
-  thesis_values.cpp
   run_config.cpp
-  scenario.cpp
 )
-target_include_directories(pmbc_app PUBLIC ${PROJECT_SOURCE_DIR}/app ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(pmbc_app PUBLIC pmbc_control pmbc_estimation pmbc_model CLI11::CLI11
-                                      nlohmann_json::nlohmann_json
-                                      tomlplusplus::tomlplusplus SQLite::SQLite3 Threads::Threads)
-target_compile_definitions(pmbc_app PUBLIC PMBC_VERSION="${PROJECT_VERSION}"
+target_include_directories(pmbc_cli PUBLIC ${PROJECT_SOURCE_DIR}/app)
+target_link_libraries(pmbc_cli PUBLIC pmbc_reproduction CLI11::CLI11)
+target_compile_definitions(pmbc_cli PRIVATE
   PMBC_PLOT_SCRIPT="${PROJECT_SOURCE_DIR}/scripts/pmbc_plot.py")
 
 add_executable(pmbc main.cpp)
-target_link_libraries(pmbc PRIVATE pmbc_app)
+target_link_libraries(pmbc PRIVATE pmbc_cli)
+install(TARGETS pmbc RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # The MPI runner of `pmbc batch` (docs/batch.md): a separate executable, so that pmbc itself
 # needs no MPI.
 if(PMBC_MPI)
   add_executable(pmbc-mpi batch_mpi.cpp)
-  target_link_libraries(pmbc-mpi PRIVATE pmbc_app MPI::MPI_CXX)
+  target_link_libraries(pmbc-mpi PRIVATE pmbc_cli MPI::MPI_CXX)
 endif()

@@ -6,9 +6,11 @@
 #include <set>
 #include <sstream>
 
+#include "batch/report.hpp"
+#include "batch/resume.hpp"
 #include "cli_error.hpp"
+#include "io/version.hpp"
 #include "model/random.hpp"
-#include "report.hpp"
 
 namespace pmbc::app {
 namespace {
@@ -52,72 +54,47 @@ BatchPlan ReadBatch(const BatchConfig& cfg) {
   plan.cfg = cfg;
   plan.progress_mode = ParseProgressMode(cfg.progress);
   if (cfg.tolerance_given && cfg.compare.empty()) {
-    throw InputError("--tolerance applies only with --compare GOLDEN.csv");
+    throw io::InputError("--tolerance applies only with --compare GOLDEN.csv");
   }
-  plan.tolerances = ParseTolerances(cfg.tolerance);
-  plan.study = LoadStudyFile(cfg.study);
+  plan.tolerances = batch::ParseTolerances(cfg.tolerance);
+  plan.study = batch::LoadStudyFile(cfg.study);
   if (!cfg.compare.empty())
-    plan.golden = ReadCsvFile(cfg.compare);  // read before the work, to fail early
+    plan.golden = io::ReadCsvFile(cfg.compare);  // read before the work, to fail early
   return plan;
 }
 
-std::string CaseListCsv(const Study& st) {
+std::string CaseListCsv(const batch::Study& st) {
   std::ostringstream os;
   std::vector<std::string> header = {"case_id", "case_index"};
   for (const std::string& c : st.CoordinateNames()) header.push_back(c);
   for (const char* c : {"seed_index", "seed", "rng"}) header.push_back(c);
-  WriteCsvRow(os, header);
-  for (const StudyCase& c : st.cases) {
+  io::WriteCsvRow(os, header);
+  for (const batch::StudyCase& c : st.cases) {
     std::vector<std::string> cells = {c.id, std::to_string(c.index)};
     for (const auto& [name, label] : st.points[static_cast<std::size_t>(c.point)].coordinates)
       cells.push_back(label);
     cells.push_back(std::to_string(c.seed_index));
     cells.push_back(std::to_string(st.seeds[static_cast<std::size_t>(c.seed_index)]));
     cells.push_back(model::ToString(st.rng));
-    WriteCsvRow(os, cells);
+    io::WriteCsvRow(os, cells);
   }
   return os.str();
 }
 
 void OpenBatchDb(BatchPlan& plan) {
   const BatchConfig& cfg = plan.cfg;
-  const Study& st = plan.study;
+  const batch::Study& st = plan.study;
   plan.db_name = cfg.db.empty() ? "memory (no --db)" : cfg.db;
-  plan.db = std::make_unique<ResultsDb>(cfg.db.empty() ? ":memory:" : cfg.db);
-  plan.record = StudyRecord{.name = st.name,
-                            .hash = st.hash,
-                            .pmbc_version = PMBC_VERSION,
-                            .case_count = static_cast<std::int64_t>(st.cases.size()),
-                            .design = st.Design().dump(),
-                            .study_file = cfg.study,
-                            .study_text = st.text};
-  ResultsDb& db = *plan.db;
-  if (const auto stored = db.ReadStudy()) {
-    if (stored->hash != st.hash) {
-      throw InputError(cfg.db + " holds the results of study '" + stored->name + "' (" +
-                       std::to_string(stored->case_count) + " cases, hash " + stored->hash +
-                       ", from " + stored->study_file + "), not of this study '" + st.name + "' (" +
-                       std::to_string(st.cases.size()) + " cases, hash " + st.hash +
-                       "): its cases or settings differ; give a new --db to start afresh");
-    }
-    if (stored->pmbc_version != PMBC_VERSION) {
-      throw InputError(cfg.db + " was made by pmbc " + stored->pmbc_version +
-                       ", this is pmbc " PMBC_VERSION
-                       "; results of two versions are not mixed: give a new --db");
-    }
-  } else {
-    db.WriteStudy(plan.record);
-  }
-  if (cfg.retry_failed) plan.retried = db.DeleteFailed();
-  const std::set<std::string> have = db.CaseIds();
-  plan.todo.clear();
-  for (const StudyCase& c : st.cases) {
-    if (!have.count(c.id)) plan.todo.push_back(&c);
-  }
+  plan.db = std::make_unique<batch::ResultsDb>(cfg.db.empty() ? ":memory:" : cfg.db);
+  batch::ResumePlan resume = batch::ResumeStudy(
+      *plan.db, st, cfg.db, cfg.study, cfg.retry_failed, "give a new --db to start afresh");
+  plan.record = std::move(resume.record);
+  plan.retried = resume.retried;
+  plan.todo = std::move(resume.todo);
 }
 
 std::string BatchStartLine(const BatchPlan& plan, const std::string& runners) {
-  const Study& st = plan.study;
+  const batch::Study& st = plan.study;
   std::string seeds;
   for (std::size_t k = 0; k < st.seeds.size() && k < 6; ++k)
     seeds += (k ? ", " : "") + std::to_string(st.seeds[k]);
@@ -133,11 +110,11 @@ std::string BatchStartLine(const BatchPlan& plan, const std::string& runners) {
 }
 
 int ReportBatch(BatchPlan& plan, double wall_s) {
-  const Study& st = plan.study;
-  const std::vector<ResultRow> rows = plan.db->ReadResults();
+  const batch::Study& st = plan.study;
+  const std::vector<batch::ResultRow> rows = plan.db->ReadResults();
   int ok = 0, failed = 0;
-  std::vector<const ResultRow*> failures;
-  for (const ResultRow& r : rows) {
+  std::vector<const batch::ResultRow*> failures;
+  for (const batch::ResultRow& r : rows) {
     if (r.ok) {
       ++ok;
     } else {
@@ -152,10 +129,10 @@ int ReportBatch(BatchPlan& plan, double wall_s) {
   std::cout << "pmbc batch: ran " << ran << " cases in " << rate << "; " << plan.db_name
             << " holds " << rows.size() << " of " << st.cases.size() << " cases: " << ok << " ok, "
             << failed << " failed\n";
-  const ReportDesign design = ParseDesign(plan.record);
+  const batch::ReportDesign design = batch::ParseDesign(plan.record);
   for (std::size_t k = 0; k < failures.size() && k < kFailuresListed; ++k) {
     std::string where;
-    const auto coords = RowCoordinates(design, *failures[k]);
+    const auto coords = batch::RowCoordinates(design, *failures[k]);
     for (std::size_t c = 0; c < coords.size(); ++c)
       where += design.coordinates[c] + "=" + coords[c] + " ";
     std::cerr << "pmbc batch: case " << failures[k]->case_id << " (" << where
@@ -167,7 +144,7 @@ int ReportBatch(BatchPlan& plan, double wall_s) {
   }
 
   if (plan.golden) {
-    const Comparison cmp = CompareGolden(design, rows, *plan.golden, plan.tolerances);
+    const batch::Comparison cmp = batch::CompareGolden(design, rows, *plan.golden, plan.tolerances);
     std::cout << "pmbc batch: compared " << cmp.golden_cases << " golden cases ("
               << cmp.compared_numbers << " values) from " << plan.cfg.compare << " within "
               << plan.tolerances.Text() << ": " << cmp.moved.size() << " moved";
@@ -179,7 +156,7 @@ int ReportBatch(BatchPlan& plan, double wall_s) {
     }
     std::cout << "\n";
     if (!cmp.moved.empty()) {
-      std::cout << MovedTable(cmp);
+      std::cout << batch::MovedTable(cmp);
       return kExitRegression;
     }
   }

@@ -11,11 +11,11 @@
 #include <string>
 #include <vector>
 
-#include "csv.hpp"
-#include "golden.hpp"
+#include "batch/golden.hpp"
+#include "batch/results_db.hpp"
+#include "batch/study.hpp"
+#include "io/csv.hpp"
 #include "progress.hpp"
-#include "results_db.hpp"
-#include "study.hpp"
 
 namespace pmbc::app {
 
@@ -42,14 +42,14 @@ void FinishBatchFlags(CLI::App& sub, BatchConfig& cfg);
 struct BatchPlan {
   BatchConfig cfg;
   ProgressMode progress_mode = ProgressMode::kAuto;
-  Tolerances tolerances;
-  Study study;
-  std::optional<CsvTable> golden;
-  std::unique_ptr<ResultsDb> db;  //!< null until OpenBatchDb
-  std::string db_name;            //!< for messages: the path, or "memory (no --db)"
-  StudyRecord record;
-  int retried = 0;                     //!< failed cases dropped by --retry-failed
-  std::vector<const StudyCase*> todo;  //!< the cases of `study` not in the db, in order
+  batch::Tolerances tolerances;
+  batch::Study study;
+  std::optional<io::CsvTable> golden;
+  std::unique_ptr<batch::ResultsDb> db;  //!< null until OpenBatchDb
+  std::string db_name;                   //!< for messages: the path, or "memory (no --db)"
+  batch::StudyRecord record;
+  int retried = 0;                            //!< failed cases dropped by --retry-failed
+  std::vector<const batch::StudyCase*> todo;  //!< the cases of `study` not in the db, in order
 };
 
 //! Checks the flags (all but --jobs), reads the study and the golden file. Throws
@@ -58,7 +58,7 @@ struct BatchPlan {
 
 //! --list: the study's cases as CSV (case_id, case_index, coordinates, seed_index, seed,
 //! rng), one line each.
-[[nodiscard]] std::string CaseListCsv(const Study& st);
+[[nodiscard]] std::string CaseListCsv(const batch::Study& st);
 
 //! Opens (or creates) the db, checks that it holds this study and this pmbc version, drops
 //! the failed cases with --retry-failed, and lists the cases still to run. Throws

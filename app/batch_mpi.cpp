@@ -34,9 +34,10 @@
 #include <thread>
 #include <vector>
 
+#include "batch/runner.hpp"
 #include "batch_command.hpp"
-#include "batch_runner.hpp"
 #include "cli_error.hpp"
+#include "io/version.hpp"
 #include "progress.hpp"
 
 namespace pmbc::app {
@@ -145,14 +146,14 @@ std::string ProcessorName() {
 // out, the cases in hand are stored and every worker is stopped.
 void Coordinate(const BatchPlan& plan,
                 int size,
-                OutcomeStore& store,
+                batch::OutcomeStore& store,
                 std::vector<std::string>& errors) {
-  const std::vector<const StudyCase*>& todo = plan.todo;
-  std::vector<std::deque<const StudyCase*>> in_hand(static_cast<std::size_t>(size));
+  const std::vector<const batch::StudyCase*>& todo = plan.todo;
+  std::vector<std::deque<const batch::StudyCase*>> in_hand(static_cast<std::size_t>(size));
   std::size_t next = 0;
   int running = size - 1;  // workers not yet stopped
   auto hand_out = [&](int w) {
-    std::deque<const StudyCase*>& hand = in_hand[static_cast<std::size_t>(w)];
+    std::deque<const batch::StudyCase*>& hand = in_hand[static_cast<std::size_t>(w)];
     while (errors.empty() && hand.size() < kCasesInHand && next < todo.size()) {
       Send(EncodePosition(static_cast<std::uint64_t>(todo[next]->index)), w, kTagWork);
       hand.push_back(todo[next++]);
@@ -164,7 +165,7 @@ void Coordinate(const BatchPlan& plan,
   };
   while (running > 0) {
     const Message m = Receive();
-    std::deque<const StudyCase*>& hand = in_hand[static_cast<std::size_t>(m.source)];
+    std::deque<const batch::StudyCase*>& hand = in_hand[static_cast<std::size_t>(m.source)];
     switch (m.tag) {
       case kTagReady:
         break;
@@ -172,7 +173,7 @@ void Coordinate(const BatchPlan& plan,
         errors.push_back(m.bytes);
         break;
       case kTagResult: {
-        const CaseOutcome o = DecodeOutcome(m.bytes);
+        const batch::CaseOutcome o = batch::DecodeOutcome(m.bytes);
         // A worker runs its cases in the order it was handed them.
         if (hand.empty() || o.row.case_id != hand.front()->id) {
           throw std::runtime_error("rank " + std::to_string(m.source) +
@@ -215,11 +216,13 @@ int RunRank0(const BatchConfig& cfg, int size) {
   std::cout << BatchStartLine(*plan, runners) << std::flush;
   std::vector<std::string> errors;
   Progress progress(static_cast<int>(plan->todo.size()), plan->progress_mode);
-  OutcomeStore store(*plan->db, progress);
+  batch::OutcomeStore store(
+      *plan->db, [&progress](int stored, int failed) { progress.Update(stored, failed); });
   const auto start = std::chrono::steady_clock::now();
   try {
     if (workers == 0) {
-      for (const StudyCase* c : plan->todo) store.Store(RunCase(plan->study, *c, 0, 1));
+      for (const batch::StudyCase* c : plan->todo)
+        store.Store(batch::RunCase(plan->study, *c, 0, 1));
     } else {
       Coordinate(*plan, size, store, errors);
     }
@@ -242,10 +245,10 @@ int RunRank0(const BatchConfig& cfg, int size) {
 
 int RunWorker(const BatchConfig& cfg, int rank, int size) {
   // Read the study while rank 0 reads it and the db.
-  std::optional<Study> st;
+  std::optional<batch::Study> st;
   std::string error;
   try {
-    st = LoadStudyFile(cfg.study);
+    st = batch::LoadStudyFile(cfg.study);
   } catch (const std::exception& e) {
     error = e.what();
   }
@@ -294,7 +297,7 @@ int RunWorker(const BatchConfig& cfg, int rank, int size) {
       if (k >= st->cases.size())
         throw std::runtime_error("rank 0 sent case " + std::to_string(k) + " of " +
                                  std::to_string(st->cases.size()));
-      sending.push_back(EncodeOutcome(RunCase(*st, st->cases[k], rank, size - 1)));
+      sending.push_back(batch::EncodeOutcome(batch::RunCase(*st, st->cases[k], rank, size - 1)));
       requests.push_back(MPI_REQUEST_NULL);
       MPI_Isend(sending.back().data(),
                 static_cast<int>(sending.back().size()),

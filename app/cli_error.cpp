@@ -8,7 +8,7 @@ namespace pmbc::app {
 int RunReportingErrors(const char* program, const std::function<int()>& action) {
   try {
     return action();
-  } catch (const InputError& e) {
+  } catch (const io::InputError& e) {
     std::cerr << program << ": error: " << e.what() << "\n";
     return kExitUsage;
   } catch (const std::invalid_argument& e) {

@@ -5,21 +5,19 @@
 #include <stdexcept>
 #include <string>
 
+#include "io/input_error.hpp"
+
 namespace pmbc::app {
 
 //! Exit codes of `pmbc`. [docs/cli.md]
 enum ExitCode : int {
   kExitOk = 0,
-  kExitFailed = 1,       //!< a run that failed numerically
-  kExitUsage = 2,        //!< usage and input errors (bad flag, bad file, bad value)
-  kExitRegression = 3,   //!< pmbc batch --compare: a number moved against the golden file
+  kExitFailed = 1,      //!< a run that failed numerically
+  kExitUsage = 2,       //!< usage and input errors (bad flag, bad file, bad value)
+  kExitRegression = 3,  //!< pmbc batch --compare: a number moved against the golden file
 };
 
-//! A usage or input error: what is wrong, where, and how to fix it. Exit code 2.
-class InputError : public std::runtime_error {
- public:
-  explicit InputError(const std::string& message) : std::runtime_error(message) {}
-};
+using io::InputError;
 
 //! Runs `action` and returns its exit code. An exception it throws is reported on standard
 //! error as "PROGRAM: error: ..." (InputError, std::invalid_argument: exit code 2) or

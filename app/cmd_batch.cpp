@@ -8,8 +8,8 @@
 #include <memory>
 #include <string>
 
+#include "batch/runner.hpp"
 #include "batch_command.hpp"
-#include "batch_runner.hpp"
 #include "cli_error.hpp"
 #include "commands.hpp"
 #include "progress.hpp"
@@ -21,8 +21,8 @@ constexpr int kMaxJobs = 256;
 
 int RunBatch(const BatchConfig& cfg) {
   if (cfg.jobs < 1 || cfg.jobs > kMaxJobs) {
-    throw InputError("--jobs " + std::to_string(cfg.jobs) + ": choose 1 to " +
-                     std::to_string(kMaxJobs));
+    throw io::InputError("--jobs " + std::to_string(cfg.jobs) + ": choose 1 to " +
+                         std::to_string(kMaxJobs));
   }
   BatchPlan plan = ReadBatch(cfg);
   if (cfg.list) {
@@ -35,7 +35,10 @@ int RunBatch(const BatchConfig& cfg) {
   Progress progress(static_cast<int>(plan.todo.size()), plan.progress_mode);
   const auto start = std::chrono::steady_clock::now();
   // The failures are counted from the db by ReportBatch.
-  (void)RunStudyCases(plan.study, plan.todo, cfg.jobs, *plan.db, progress);
+  (void)batch::RunStudyCases(
+      plan.study, plan.todo, cfg.jobs, *plan.db, [&progress](int stored, int failed) {
+        progress.Update(stored, failed);
+      });
   progress.Finish();
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -46,11 +49,12 @@ int RunBatch(const BatchConfig& cfg) {
 
 void AddBatchCommand(CLI::App& app, CommandAction& action) {
   auto cfg = std::make_shared<BatchConfig>();
-  auto* sub = app.add_subcommand(
-      "batch",
-      "Run every case of a study (seeds x settings, studies/*.toml) in parallel threads and store one\n"
-      "row per case in an SQLite results db; rerun to resume. Exit 0 ok, 1 some cases failed, 2 input\n"
-      "error, 3 --compare found a moved number. docs/batch.md");
+  auto* sub = app.add_subcommand("batch",
+                                 "Run every case of a study (seeds x settings, studies/*.toml) in "
+                                 "parallel threads and store one\n"
+                                 "row per case in an SQLite results db; rerun to resume. Exit 0 "
+                                 "ok, 1 some cases failed, 2 input\n"
+                                 "error, 3 --compare found a moved number. docs/batch.md");
   AddBatchFlags(*sub, *cfg, /*threads=*/true);
   sub->callback([cfg, sub, &action] {
     FinishBatchFlags(*sub, *cfg);

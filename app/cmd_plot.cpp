@@ -44,12 +44,13 @@ void AddPlotCommand(CLI::App& app, CommandAction& action) {
       const std::string script = PlotScript();
       const std::string python = Python();
       if (!std::filesystem::exists(script)) {
-        throw InputError("the plot script '" + script + "' is missing; set PMBC_PLOT_SCRIPT");
+        throw io::InputError("the plot script '" + script + "' is missing; set PMBC_PLOT_SCRIPT");
       }
       if (::access(python.c_str(), X_OK) != 0) {
-        throw InputError("'" + python +
-                         "' is missing: run scripts/install-deps.sh (python3, python3-matplotlib) "
-                         "or set PMBC_PYTHON");
+        throw io::InputError(
+            "'" + python +
+            "' is missing: run scripts/install-deps.sh (python3, python3-matplotlib) "
+            "or set PMBC_PYTHON");
       }
       std::vector<std::string> argv_s = {python, script};
       argv_s.insert(argv_s.end(), args.begin(), args.end());
@@ -63,7 +64,8 @@ void AddPlotCommand(CLI::App& app, CommandAction& action) {
         _exit(127);
       }
       int status = 0;
-      if (pid < 0 || ::waitpid(pid, &status, 0) < 0) throw std::runtime_error("cannot start " + python);
+      if (pid < 0 || ::waitpid(pid, &status, 0) < 0)
+        throw std::runtime_error("cannot start " + python);
       if (!WIFEXITED(status)) return static_cast<int>(kExitFailed);
       const int code = WEXITSTATUS(status);
       return code == 127 ? static_cast<int>(kExitFailed) : code;

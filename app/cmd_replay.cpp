@@ -4,20 +4,21 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <string>
 
-#include <nlohmann/json.hpp>
-
-#include "atomic_file.hpp"
 #include "cli_error.hpp"
 #include "commands.hpp"
-#include "inputs_csv.hpp"
+#include "io/atomic_file.hpp"
+#include "io/version.hpp"
 #include "model/replay.hpp"
 #include "run_config.hpp"
-#include "scenario.hpp"
+#include "scenario/recorded_inputs.hpp"
+#include "scenario/run_summary.hpp"
+#include "scenario/scenario.hpp"
 
 namespace pmbc::app {
 namespace {
@@ -35,23 +36,26 @@ struct ReplayConfig {
 
 std::string ReadWholeFile(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError("cannot read '" + path + "': no such file or not readable");
+  if (!in) throw io::InputError("cannot read '" + path + "': no such file or not readable");
   std::ostringstream os;
   os << in.rdbuf();
-  if (in.bad()) throw InputError("reading '" + path + "' failed");
+  if (in.bad()) throw io::InputError("reading '" + path + "' failed");
   return os.str();
 }
 
 void AppendComposition(std::string& line, const model::MixerState& m) {
-  for (double x : {m.composition.weak_acid, m.composition.strong_acid, m.composition.salt,
-                   m.composition.base, m.temperature_k}) {
+  for (double x : {m.composition.weak_acid,
+                   m.composition.strong_acid,
+                   m.composition.salt,
+                   m.composition.base,
+                   m.temperature_k}) {
     line += ',';
-    line += FormatDouble(x);
+    line += io::FormatDouble(x);
   }
 }
 
 // The states CSV: one row per pass, the run CSV's time_s and column names.
-std::string StatesCsv(const RecordedInputs& rec, const model::ReplayResult& r) {
+std::string StatesCsv(const scenario::RecordedInputs& rec, const model::ReplayResult& r) {
   const bool blender = rec.plant.blender;
   std::string csv =
       "time_s,ph_in,ph_mid,ph_out,"
@@ -62,16 +66,16 @@ std::string StatesCsv(const RecordedInputs& rec, const model::ReplayResult& r) {
   csv.reserve(r.passes.size() * (blender ? 420 : 300));
   for (std::size_t i = 0; i < r.passes.size(); ++i) {
     const model::ReplayPass& p = r.passes[i];
-    csv += FormatDouble(rec.time_s[i]);
+    csv += io::FormatDouble(rec.time_s[i]);
     for (double ph : p.values.ph) {
       csv += ',';
-      csv += FormatDouble(ph);
+      csv += io::FormatDouble(ph);
     }
     AppendComposition(csv, p.state.mixers[0]);
     AppendComposition(csv, p.state.mixers[1]);
     if (blender) {
       csv += ',';
-      csv += FormatDouble(p.values.ph_blend);
+      csv += io::FormatDouble(p.values.ph_blend);
       AppendComposition(csv, p.state.blender);
     }
     csv += '\n';
@@ -90,15 +94,19 @@ void AddReplayCommand(CLI::App& app, CommandAction& action) {
       "pass. The plant's parameters come from the file's plant columns (docs/cli.md).");
   sub->add_option("inputs", cfg->inputs_path, "inputs CSV written by pmbc run --record-inputs")
       ->required();
-  sub->add_option("--engine", cfg->engine, "plant engine: thesis, exact or ida")->capture_default_str();
-  sub->add_option("--substeps", cfg->substeps,
+  sub->add_option("--engine", cfg->engine, "plant engine: thesis, exact or ida")
+      ->capture_default_str();
+  sub->add_option("--substeps",
+                  cfg->substeps,
                   "thesis engine only: explicit Euler substeps per 0.2 s sample (dt / n)")
       ->capture_default_str();
   sub->add_option("--out", cfg->out_path, "states CSV, one row per pass (columns: docs/cli.md)")
       ->required();
-  sub->add_option("--summary", cfg->summary_path,
+  sub->add_option("--summary",
+                  cfg->summary_path,
                   "JSON summary: status, engine counters, the ida settings (docs/cli.md)");
-  sub->add_flag("--timing", cfg->timing,
+  sub->add_flag("--timing",
+                cfg->timing,
                 "add the replay's wall-clock time to the summary (not reproducible)");
   AddFlagOptions(*sub, ThesisFlags(), cfg->thesis);
   AddFlagOptions(*sub, IdaFlags(), cfg->ida);
@@ -108,12 +116,12 @@ void AddReplayCommand(CLI::App& app, CommandAction& action) {
       try {
         kind = model::ParseEngineKind(cfg->engine);
       } catch (const std::invalid_argument& e) {
-        throw InputError(std::string("--engine: ") + e.what());
+        throw io::InputError(std::string("--engine: ") + e.what());
       }
       model::EngineOptions options = model::EulerSubsteps(cfg->substeps);
       {
         // The [ida] keys, with the scenario file's checks and messages.
-        Scenario flags = BuiltinScenario("step");
+        scenario::Scenario flags = scenario::BuiltinScenario("step");
         ApplyFlags(flags, IdaFlags(), cfg->ida);
         ApplyFlags(flags, ThesisFlags(), cfg->thesis);
         options.ida = flags.options.engine_options.ida;
@@ -121,9 +129,10 @@ void AddReplayCommand(CLI::App& app, CommandAction& action) {
         options.thesis_newton = flags.options.engine_options.thesis_newton;
       }
       if (auto err = model::Validate(kind, options)) {
-        throw InputError((err->rfind("Euler substeps", 0) == 0 ? "--substeps: " : "") + *err);
+        throw io::InputError((err->rfind("Euler substeps", 0) == 0 ? "--substeps: " : "") + *err);
       }
-      const RecordedInputs rec = ParseInputsCsv(ReadWholeFile(cfg->inputs_path), cfg->inputs_path);
+      const scenario::RecordedInputs rec =
+          scenario::ParseInputsCsv(ReadWholeFile(cfg->inputs_path), cfg->inputs_path);
       model::ReplayResult r;
       std::optional<model::EngineFailureInfo> failure;
       std::string failure_text;
@@ -140,30 +149,19 @@ void AddReplayCommand(CLI::App& app, CommandAction& action) {
       const std::string csv = StatesCsv(rec, r);
       nlohmann::ordered_json j;
       if (!cfg->summary_path.empty()) {
-        j["pmbc_version"] = PMBC_VERSION;
-        j["status"] = failure ? "failed" : "ok";
-        if (failure) j["failure"] = FailureJson(*failure, rec.plant.blender);
-        j["engine"] = cfg->engine;
-        j["inputs"] = cfg->inputs_path;
-        j["passes"] = r.passes.size();
-        if (kind == model::EngineKind::kThesis) {
-          j["euler_substeps"] = cfg->substeps;
-          Scenario flags = BuiltinScenario("step");
-          flags.options.engine_options = options;
-          j["thesis"] = ScenarioSettings(flags)["thesis"];
-        }
-        j["engine_counters"] = EngineCountersJson(r.stats, kind);
-        if (kind == model::EngineKind::kIda) {
-          Scenario flags = BuiltinScenario("step");
-          flags.options.engine_options.ida = options.ida;
-          j["ida"] = ScenarioSettings(flags)["ida"];
-        }
+        j = scenario::ReplaySummaryJson(cfg->inputs_path,
+                                        kind,
+                                        options,
+                                        cfg->substeps,
+                                        r,
+                                        rec.plant.blender,
+                                        failure ? &*failure : nullptr);
         if (cfg->timing) j["plant_time_s"] = wall_s;
       }
-      WriteFileAtomically(cfg->out_path, [&csv](std::ostream& os) { os << csv; });
+      io::WriteFileAtomically(cfg->out_path, [&csv](std::ostream& os) { os << csv; });
       if (!cfg->summary_path.empty()) {
         const std::string text = j.dump(2) + "\n";
-        WriteFileAtomically(cfg->summary_path, [&text](std::ostream& os) { os << text; });
+        io::WriteFileAtomically(cfg->summary_path, [&text](std::ostream& os) { os << text; });
       }
       if (failure) {
         std::cerr << "pmbc: failed: " << failure_text << "; wrote the " << r.passes.size()

@@ -4,12 +4,12 @@
 #include <string>
 #include <vector>
 
-#include "atomic_file.hpp"
+#include "batch/report.hpp"
+#include "batch/results_db.hpp"
 #include "cli_error.hpp"
 #include "commands.hpp"
-#include "measures.hpp"
-#include "report.hpp"
-#include "results_db.hpp"
+#include "io/atomic_file.hpp"
+#include "scenario/measures.hpp"
 
 namespace pmbc::app {
 namespace {
@@ -40,11 +40,12 @@ std::vector<std::string> SplitList(const std::string& text) {
 }
 
 int RunReport(const ReportConfig& cfg) {
-  const std::unique_ptr<ResultsDb> db = ResultsDb::OpenExisting(cfg.db);
+  const std::unique_ptr<batch::ResultsDb> db = batch::ResultsDb::OpenExisting(cfg.db);
   const auto study = db->ReadStudy();
-  if (!study) throw InputError(cfg.db + ": holds no study yet; run pmbc batch STUDY.toml --db " + cfg.db);
-  const ReportDesign design = ParseDesign(*study);
-  ReportOptions o;
+  if (!study)
+    throw io::InputError(cfg.db + ": holds no study yet; run pmbc batch STUDY.toml --db " + cfg.db);
+  const batch::ReportDesign design = batch::ParseDesign(*study);
+  batch::ReportOptions o;
   o.csv = cfg.csv;
   o.per_case = cfg.per_case;
   o.by = cfg.by_given ? SplitList(cfg.by) : design.coordinates;
@@ -52,22 +53,23 @@ int RunReport(const ReportConfig& cfg) {
   o.measures = cfg.measures.empty() ? design.measures : SplitList(cfg.measures);
   if (cfg.measures == "all") {
     o.measures.clear();
-    for (const Measure& m : Measures()) o.measures.push_back(m.name);
+    for (const scenario::Measure& m : scenario::Measures()) o.measures.push_back(m.name);
   }
   if (!cfg.baseline.empty()) {
     const auto eq = cfg.baseline.find('=');
     if (eq == std::string::npos || eq == 0) {
-      throw InputError("--baseline '" + cfg.baseline + "': expected AXIS=VALUE, e.g. split.fixed=0.6");
+      throw io::InputError("--baseline '" + cfg.baseline +
+                           "': expected AXIS=VALUE, e.g. split.fixed=0.6");
     }
     o.baseline = std::make_pair(cfg.baseline.substr(0, eq), cfg.baseline.substr(eq + 1));
-    if (cfg.per_case) throw InputError("--baseline does not apply to --per-case");
+    if (cfg.per_case) throw io::InputError("--baseline does not apply to --per-case");
   }
-  CheckReportOptions(design, o);
-  const std::string text = Report(design, db->ReadResults(), o);
+  batch::CheckReportOptions(design, o);
+  const std::string text = batch::Report(design, db->ReadResults(), o);
   if (cfg.out.empty() || cfg.out == "-") {
     std::cout << text;
   } else {
-    WriteFileAtomically(cfg.out, [&text](std::ostream& os) { os << text; });
+    io::WriteFileAtomically(cfg.out, [&text](std::ostream& os) { os << text; });
   }
   return kExitOk;
 }
@@ -76,15 +78,21 @@ int RunReport(const ReportConfig& cfg) {
 
 void AddReportCommand(CLI::App& app, CommandAction& action) {
   auto cfg = std::make_shared<ReportConfig>();
-  auto* sub = app.add_subcommand(
-      "report",
-      "Tables of a results db made by pmbc batch: per group of settings the mean, sd and 95 % t interval\n"
-      "over seeds of each measure, paired differences against a baseline; Markdown or CSV. docs/batch.md");
+  auto* sub = app.add_subcommand("report",
+                                 "Tables of a results db made by pmbc batch: per group of settings "
+                                 "the mean, sd and 95 % t interval\n"
+                                 "over seeds of each measure, paired differences against a "
+                                 "baseline; Markdown or CSV. docs/batch.md");
   sub->add_option("db", cfg->db, "the results db (SQLite) of pmbc batch")->required();
-  auto* by = sub->add_option("--by", cfg->by,
-                             "comma-separated axes to group by (default: every axis of the study; none: one group)");
-  sub->add_option("--measures", cfg->measures, "comma-separated measures (default: the study's; all: every one)");
-  sub->add_option("--baseline", cfg->baseline,
+  auto* by = sub->add_option(
+      "--by",
+      cfg->by,
+      "comma-separated axes to group by (default: every axis of the study; none: one group)");
+  sub->add_option("--measures",
+                  cfg->measures,
+                  "comma-separated measures (default: the study's; all: every one)");
+  sub->add_option("--baseline",
+                  cfg->baseline,
                   "AXIS=VALUE: paired differences against that setting (same seed and other axes)");
   sub->add_flag("--csv", cfg->csv, "CSV instead of Markdown");
   sub->add_flag("--per-case", cfg->per_case, "one row per case (case id, axes, seed, measures)");

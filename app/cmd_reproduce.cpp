@@ -7,16 +7,17 @@
 #include <string>
 #include <vector>
 
-#include "atomic_file.hpp"
 #include "cli_error.hpp"
 #include "commands.hpp"
-#include "reproduction.hpp"
+#include "io/atomic_file.hpp"
+#include "progress.hpp"
+#include "reproduction/reproduction.hpp"
 
 namespace pmbc::app {
 namespace {
 
 struct ReproduceConfig {
-  ReproduceOptions options;
+  reproduction::ReproduceOptions options;
   std::string engines = "thesis,exact";
   std::string thesis_seeds;
   std::string progress = "none";
@@ -36,7 +37,7 @@ std::vector<std::string> SplitComma(const std::string& text) {
 }
 
 int RunReproduce(ReproduceConfig cfg) {
-  ReproduceOptions& o = cfg.options;
+  reproduction::ReproduceOptions& o = cfg.options;
   o.engines = SplitComma(cfg.engines);
   for (const std::string& s : SplitComma(cfg.thesis_seeds)) {
     try {
@@ -45,12 +46,15 @@ int RunReproduce(ReproduceConfig cfg) {
       if (used != s.size() || v < 0) throw std::invalid_argument(s);
       o.thesis_seeds.push_back(v);
     } catch (const std::exception&) {
-      throw InputError("--thesis-seeds '" + s + "': expected whole numbers >= 0, e.g. 747,137");
+      throw io::InputError("--thesis-seeds '" + s + "': expected whole numbers >= 0, e.g. 747,137");
     }
   }
-  o.progress = ParseProgressMode(cfg.progress);
+  const ProgressMode progress = ParseProgressMode(cfg.progress);
+  if (progress != ProgressMode::kNone) {
+    o.progress = [progress](int total) { return ProgressCallbackFor(total, progress); };
+  }
   // The command as the page states it: the options that differ from the defaults.
-  const ReproduceOptions defaults;
+  const reproduction::ReproduceOptions defaults;
   std::string cmd = "pmbc reproduce";
   if (!cfg.out.empty()) cmd += " --out " + cfg.out;
   if (o.studies_dir != defaults.studies_dir) cmd += " --studies " + o.studies_dir;
@@ -60,11 +64,11 @@ int RunReproduce(ReproduceConfig cfg) {
   if (!cfg.thesis_seeds.empty()) cmd += " --thesis-seeds " + cfg.thesis_seeds;
   cmd += " --jobs " + std::to_string(o.jobs);
   o.command = cmd;
-  const Reproduction r = Reproduce(o, std::cerr);
+  const reproduction::Reproduction r = reproduction::Reproduce(o, std::cerr);
   if (cfg.out.empty() || cfg.out == "-") {
     std::cout << r.page;
   } else {
-    WriteFileAtomically(cfg.out, [&r](std::ostream& os) { os << r.page; });
+    io::WriteFileAtomically(cfg.out, [&r](std::ostream& os) { os << r.page; });
   }
   std::cerr << "pmbc reproduce: " << r.cases << " cases (" << r.ran << " run now, " << r.failed
             << " failed) in " << static_cast<long long>(r.wall_s + 0.5) << " s"

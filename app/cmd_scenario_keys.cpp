@@ -1,10 +1,10 @@
 // `pmbc scenario-keys`: the reference of every scenario-file key (docs/scenarios.md's table).
 #include <iostream>
 
-#include "atomic_file.hpp"
 #include "cli_error.hpp"
 #include "commands.hpp"
-#include "scenario.hpp"
+#include "io/atomic_file.hpp"
+#include "scenario/scenario.hpp"
 
 namespace pmbc::app {
 
@@ -17,11 +17,11 @@ void AddScenarioKeysCommand(CLI::App& app, CommandAction& action) {
   sub->add_option("--out", *out, "write to FILE instead of standard output");
   sub->callback([out, &action] {
     action = [out] {
-      const std::string text = ScenarioKeysMarkdown();
+      const std::string text = scenario::ScenarioKeysMarkdown();
       if (out->empty()) {
         std::cout << text;
       } else {
-        WriteFileAtomically(*out, [&text](std::ostream& os) { os << text; });
+        io::WriteFileAtomically(*out, [&text](std::ostream& os) { os << text; });
       }
       return kExitOk;
     };

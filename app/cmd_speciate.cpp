@@ -16,10 +16,11 @@
 #include <utility>
 #include <vector>
 
-#include "atomic_file.hpp"
 #include "cli_error.hpp"
 #include "commands.hpp"
-#include "csv.hpp"
+#include "common/name_table.hpp"
+#include "io/atomic_file.hpp"
+#include "io/csv.hpp"
 #include "model/composition.hpp"
 #include "model/equilibrium.hpp"
 #include "model/equilibrium_thesis.hpp"
@@ -34,12 +35,14 @@ enum class SpeciationSolver {
   kRobust,  //!< SolveSpeciation: safeguarded Newton in pH; each row on its own
   kThesis,  //!< ThesisSpeciation: PMBC.BAS DataGen's 2x2 Newton, warm-started row to row
 };
+constexpr NameTable<SpeciationSolver> kSpeciationSolverNames{
+    {{SpeciationSolver::kRobust, "robust"}, {SpeciationSolver::kThesis, "thesis"}}};
 
 //! The solver named `name` ("robust" or "thesis"); throws InputError otherwise.
 SpeciationSolver ParseSpeciationSolver(const std::string& name) {
-  if (name == "robust") return SpeciationSolver::kRobust;
-  if (name == "thesis") return SpeciationSolver::kThesis;
-  throw InputError("--solver: \"" + name + "\" is not a solver; use robust or thesis");
+  if (const auto solver = kSpeciationSolverNames.Find(name)) return *solver;
+  throw io::InputError("--solver: \"" + name + "\" is not a solver; use " +
+                       kSpeciationSolverNames.Choices());
 }
 
 struct SpeciateArgs {
@@ -90,12 +93,12 @@ struct SpeciationRow {
 
 // Reads and checks every row; the first problem (in row order, then column order) throws
 // an InputError naming the file, the line and the column.
-std::vector<SpeciationCase> ReadCases(const CsvTable& table, bool allow_extrapolation) {
+std::vector<SpeciationCase> ReadCases(const io::CsvTable& table, bool allow_extrapolation) {
   for (const std::string_view name : kOutputColumns) {
     if (table.FindColumn(name)) {
-      throw InputError(CellLocation(table.file, table.header_line, name) +
-                       ": the name of an output column of pmbc speciate; rename the input "
-                       "column");
+      throw io::InputError(io::CellLocation(table.file, table.header_line, name) +
+                           ": the name of an output column of pmbc speciate; rename the input "
+                           "column");
     }
   }
   // Required columns sorted by their position in the file, so the first bad cell of a
@@ -108,7 +111,7 @@ std::vector<SpeciationCase> ReadCases(const CsvTable& table, bool allow_extrapol
 
   std::vector<SpeciationCase> cases;
   cases.reserve(table.rows.size());
-  for (const CsvRow& row : table.rows) {
+  for (const io::CsvRow& row : table.rows) {
     SpeciationCase sc;
     sc.line = row.line;
     std::size_t temperature_column = 0;
@@ -117,11 +120,11 @@ std::vector<SpeciationCase> ReadCases(const CsvTable& table, bool allow_extrapol
       const std::string& cell = row.cells[index];
       const std::string& name = table.header[index];
       const double value = table.Number(row, index);
-      const auto where = [&] { return CellLocation(table.file, row.line, name) + ": "; };
+      const auto where = [&] { return io::CellLocation(table.file, row.line, name) + ": "; };
       const auto check_concentration = [&] {
         if (value < 0.0) {
-          throw InputError(where() + "\"" + cell +
-                           "\" is negative; concentrations must be >= 0 mol/L");
+          throw io::InputError(where() + "\"" + cell +
+                               "\" is negative; concentrations must be >= 0 mol/L");
         }
         return value;
       };
@@ -145,13 +148,13 @@ std::vector<SpeciationCase> ReadCases(const CsvTable& table, bool allow_extrapol
         case Field::kTemperature:
           temperature_column = index;
           if (!(value > 0.0)) {
-            throw InputError(where() + "\"" + cell +
-                             "\" is not a temperature; it must be > 0 K (absolute)");
+            throw io::InputError(where() + "\"" + cell +
+                                 "\" is not a temperature; it must be > 0 K (absolute)");
           }
           if (!allow_extrapolation && !model::InsideWaterFitRange(value)) {
-            throw InputError(where() + FormatDouble(value) +
-                             " K is outside 273-333 K, the range Kw(T) was fitted on "
-                             "[W89 App. A]; pass --allow-extrapolation to use it anyway");
+            throw io::InputError(where() + io::FormatDouble(value) +
+                                 " K is outside 273-333 K, the range Kw(T) was fitted on "
+                                 "[W89 App. A]; pass --allow-extrapolation to use it anyway");
           }
           sc.temperature_k = value;
           break;
@@ -161,16 +164,17 @@ std::vector<SpeciationCase> ReadCases(const CsvTable& table, bool allow_extrapol
     // cannot hold.
     sc.ka = model::DissociationConstant(sc.dg_cal_per_mol, sc.temperature_k);
     if (!std::isfinite(sc.ka)) {
-      throw InputError(CellLocation(table.file, row.line, table.header[dg_column]) + ": " +
-                       FormatDouble(sc.dg_cal_per_mol) +
-                       " cal/mol makes Ka = exp(-dG/(R T)) overflow at " +
-                       FormatDouble(sc.temperature_k) + " K");
+      throw io::InputError(io::CellLocation(table.file, row.line, table.header[dg_column]) + ": " +
+                           io::FormatDouble(sc.dg_cal_per_mol) +
+                           " cal/mol makes Ka = exp(-dG/(R T)) overflow at " +
+                           io::FormatDouble(sc.temperature_k) + " K");
     }
     sc.kw = model::WaterIonProduct(sc.temperature_k);
     if (!(sc.kw > 0.0) || !std::isfinite(sc.kw)) {
-      throw InputError(CellLocation(table.file, row.line, table.header[temperature_column]) +
-                       ": Kw(T) is not a positive finite number at " +
-                       FormatDouble(sc.temperature_k) + " K [W89 App. A]");
+      throw io::InputError(
+          io::CellLocation(table.file, row.line, table.header[temperature_column]) +
+          ": Kw(T) is not a positive finite number at " + io::FormatDouble(sc.temperature_k) +
+          " K [W89 App. A]");
     }
     cases.push_back(sc);
   }
@@ -206,10 +210,10 @@ std::vector<SpeciationRow> Solve(const std::string& file,
     }
     if (!converged || !std::isfinite(row.ph)) {
       throw std::runtime_error(file + " line " + std::to_string(sc.line) + ": the " +
-                               (solver == SpeciationSolver::kRobust ? "robust" : "thesis") +
+                               std::string(kSpeciationSolverNames.Name(solver)) +
                                " speciation did not converge (" + std::to_string(row.iterations) +
                                " iterations, " + std::to_string(row.restarts) + " restarts, pH " +
-                               FormatDouble(row.ph) + "); no output written");
+                               io::FormatDouble(row.ph) + "); no output written");
     }
     out.push_back(row);
   }
@@ -218,23 +222,23 @@ std::vector<SpeciationRow> Solve(const std::string& file,
 
 int RunSpeciate(const SpeciateArgs& args) {
   const SpeciationSolver solver = ParseSpeciationSolver(args.solver_name);
-  const CsvTable table = ReadCsvFile(args.in_path);
+  const io::CsvTable table = io::ReadCsvFile(args.in_path);
   const std::vector<SpeciationCase> cases = ReadCases(table, args.allow_extrapolation);
   const std::vector<SpeciationRow> results = Solve(table.file, cases, solver);
 
-  WriteFileAtomically(args.out_path, [&](std::ostream& out) {
+  io::WriteFileAtomically(args.out_path, [&](std::ostream& out) {
     std::vector<std::string> header = table.header;
     header.insert(header.end(), kOutputColumns.begin(), kOutputColumns.end());
-    WriteCsvRow(out, header);
+    io::WriteCsvRow(out, header);
     for (std::size_t i = 0; i < table.rows.size(); ++i) {
       std::vector<std::string> cells = table.rows[i].cells;
       const SpeciationRow& r = results[i];
-      cells.push_back(FormatDouble(r.ph));
-      cells.push_back(FormatDouble(r.x));
-      cells.push_back(FormatDouble(r.delta));
+      cells.push_back(io::FormatDouble(r.ph));
+      cells.push_back(io::FormatDouble(r.x));
+      cells.push_back(io::FormatDouble(r.delta));
       cells.push_back(std::to_string(r.iterations));
       cells.push_back(std::to_string(r.restarts));
-      WriteCsvRow(out, cells);
+      io::WriteCsvRow(out, cells);
     }
   });
   return kExitOk;
@@ -264,7 +268,7 @@ void AddSpeciateCommand(CLI::App& app, CommandAction& action) {
                   "robust: safeguarded Newton in pH, each row on its own; thesis: PMBC.BAS's "
                   "2x2 Newton on (x, delta), each row warm-started from the previous row's "
                   "(x, delta), the first from (1e-5, 0)")
-      ->check(CLI::IsMember({"robust", "thesis"}))
+      ->check(CLI::IsMember(kSpeciationSolverNames.Names()))
       ->type_name("SOLVER")
       ->capture_default_str();
   sub->add_flag("--allow-extrapolation",

@@ -18,12 +18,14 @@
 #include <system_error>
 #include <vector>
 
-#include "atomic_file.hpp"
 #include "cli_error.hpp"
 #include "commands.hpp"
-#include "csv.hpp"
+#include "flag_values.hpp"
+#include "io/atomic_file.hpp"
+#include "io/csv.hpp"
 #include "model/composition.hpp"
 #include "model/equilibrium.hpp"
+#include "model/influent.hpp"
 #include "model/titration.hpp"
 #include "model/water.hpp"
 #include "model/weak_acid.hpp"
@@ -31,14 +33,6 @@
 namespace pmbc::app {
 namespace {
 
-//! The thesis's base wastewater [mol/L]: the regulatory scenario and the step scenario's
-//! first composition, as the code has it. [SPEC 1.5, W89 Table 6.1, PMBC.BAS]
-constexpr model::Composition kBaseWastewater{
-    .weak_acid = 0.05, .strong_acid = 0.0055, .salt = 0.005, .base = 0.0};
-//! Weak-acid Gibbs energy of dissociation of the base wastewater [cal/mol]. [SPEC 1.5]
-constexpr double kBaseDgCalPerMol = 5000.0;
-//! Temperature of the base wastewater [K]. [SPEC 1.5]
-constexpr double kBaseTemperatureK = 298.0;
 //! Most points a titration may ask for [-]: about 60 MB of CSV.
 constexpr int kMaxPoints = 1'000'000;
 //! The pH the summary reports the base for [-]: the thesis's setpoint. [SPEC 1.5]
@@ -47,43 +41,23 @@ constexpr double kSummaryPh = 7.0;
 // The flags are kept as text and read with ParseNumberText (std::from_chars), as the CSV
 // cells are, rather than by CLI11 (strtold: locale-dependent, accepts "nan" and hex).
 struct TitrateArgs {
-  std::string weak_acid = FormatDouble(kBaseWastewater.weak_acid);
-  std::string strong_acid = FormatDouble(kBaseWastewater.strong_acid);
-  std::string salt = FormatDouble(kBaseWastewater.salt);
-  std::string dg = FormatDouble(kBaseDgCalPerMol);
-  std::string temperature = FormatDouble(kBaseTemperatureK);
-  std::string base_min = FormatDouble(model::TitrationOptions{}.base_min);
-  std::string base_max = FormatDouble(model::TitrationOptions{}.base_max);
+  std::string weak_acid = io::FormatDouble(model::kBaseCaseComposition.weak_acid);
+  std::string strong_acid = io::FormatDouble(model::kBaseCaseComposition.strong_acid);
+  std::string salt = io::FormatDouble(model::kBaseCaseComposition.salt);
+  std::string dg = io::FormatDouble(model::kBaseCaseDgCalPerMol);
+  std::string temperature = io::FormatDouble(model::kBaseCaseTemperatureK);
+  std::string base_min = io::FormatDouble(model::TitrationOptions{}.base_min);
+  std::string base_max = io::FormatDouble(model::TitrationOptions{}.base_max);
   std::string points = std::to_string(model::TitrationOptions{}.points);
   std::string out_path;  // empty or "-": standard output
   bool allow_extrapolation = false;
 };
 
-double FlagNumber(std::string_view flag, const std::string& text) {
-  const ParsedNumber parsed = ParseNumberText(text);
-  if (parsed.problem != NumberProblem::kNone) {
-    throw InputError(std::string(flag) + ": " + DescribeNumberProblem(text, parsed.problem));
-  }
-  return parsed.value;
-}
-
 double FlagConcentration(std::string_view flag, const std::string& text) {
   const double value = FlagNumber(flag, text);
   if (value < 0.0) {
-    throw InputError(std::string(flag) + ": \"" + text +
-                     "\" is negative; concentrations must be >= 0 mol/L");
-  }
-  return value;
-}
-
-int FlagPoints(const std::string& text) {
-  int value = 0;
-  const char* const first = text.data();
-  const char* const last = first + text.size();
-  const auto [ptr, ec] = std::from_chars(first, last, value);
-  if (ec != std::errc() || ptr != last || value < 2 || value > kMaxPoints) {
-    throw InputError("--points: \"" + text + "\" is not a whole number from 2 to " +
-                     std::to_string(kMaxPoints));
+    throw io::InputError(std::string(flag) + ": \"" + text +
+                         "\" is negative; concentrations must be >= 0 mol/L");
   }
   return value;
 }
@@ -119,33 +93,33 @@ int RunTitrate(const TitrateArgs& args) {
   const double dg = FlagNumber("--dg", args.dg);
   const double temperature = FlagNumber("--temperature", args.temperature);
   if (!(temperature > 0.0)) {
-    throw InputError("--temperature: \"" + args.temperature +
-                     "\" is not a temperature; it must be > 0 K (absolute)");
+    throw io::InputError("--temperature: \"" + args.temperature +
+                         "\" is not a temperature; it must be > 0 K (absolute)");
   }
   if (!args.allow_extrapolation && !model::InsideWaterFitRange(temperature)) {
-    throw InputError("--temperature: " + FormatDouble(temperature) +
-                     " K is outside 273-333 K, the range Kw(T) was fitted on [W89 App. A]; "
-                     "pass --allow-extrapolation to use it anyway");
+    throw io::InputError("--temperature: " + io::FormatDouble(temperature) +
+                         " K is outside 273-333 K, the range Kw(T) was fitted on [W89 App. A]; "
+                         "pass --allow-extrapolation to use it anyway");
   }
   if (!std::isfinite(model::DissociationConstant(dg, temperature))) {
-    throw InputError("--dg: " + FormatDouble(dg) +
-                     " cal/mol makes Ka = exp(-dG/(R T)) overflow at " + FormatDouble(temperature) +
-                     " K");
+    throw io::InputError("--dg: " + io::FormatDouble(dg) +
+                         " cal/mol makes Ka = exp(-dG/(R T)) overflow at " +
+                         io::FormatDouble(temperature) + " K");
   }
   const double kw = model::WaterIonProduct(temperature);
   if (!(kw > 0.0) || !std::isfinite(kw)) {
-    throw InputError("--temperature: Kw(T) is not a positive finite number at " +
-                     FormatDouble(temperature) + " K [W89 App. A]");
+    throw io::InputError("--temperature: Kw(T) is not a positive finite number at " +
+                         io::FormatDouble(temperature) + " K [W89 App. A]");
   }
   model::TitrationOptions options;
   options.base_min = FlagConcentration("--base-min", args.base_min);
   options.base_max = FlagConcentration("--base-max", args.base_max);
   if (!(options.base_max > options.base_min)) {
-    throw InputError("--base-max: " + FormatDouble(options.base_max) +
-                     " mol/L must be above --base-min (" + FormatDouble(options.base_min) +
-                     " mol/L)");
+    throw io::InputError("--base-max: " + io::FormatDouble(options.base_max) +
+                         " mol/L must be above --base-min (" + io::FormatDouble(options.base_min) +
+                         " mol/L)");
   }
-  options.points = FlagPoints(args.points);
+  options.points = static_cast<int>(FlagInteger("--points", args.points, 2, kMaxPoints));
 
   const std::vector<model::TitrationPoint> curve =
       model::TitrationCurve(acid, dg, temperature, options);
@@ -153,9 +127,10 @@ int RunTitrate(const TitrateArgs& args) {
   const std::optional<double> base_at_7 = BaseAtPh(curve, kSummaryPh);
 
   const auto write_csv = [&curve](std::ostream& out) {
-    WriteCsvRow(out, {"base_mol_per_l", "ph", "gain"});
+    io::WriteCsvRow(out, {"base_mol_per_l", "ph", "gain"});
     for (const model::TitrationPoint& p : curve) {
-      WriteCsvRow(out, {FormatDouble(p.base), FormatDouble(p.ph), FormatDouble(p.gain)});
+      io::WriteCsvRow(out,
+                      {io::FormatDouble(p.base), io::FormatDouble(p.ph), io::FormatDouble(p.gain)});
     }
   };
   const std::string range_text =
@@ -175,7 +150,7 @@ int RunTitrate(const TitrateArgs& args) {
     return kExitOk;
   }
 
-  WriteFileAtomically(args.out_path, write_csv);
+  io::WriteFileAtomically(args.out_path, write_csv);
   const model::TitrationPoint* steepest = &curve.front();
   for (const model::TitrationPoint& p : curve) {
     if (p.gain > steepest->gain) steepest = &p;

@@ -2,9 +2,8 @@
 // `app`; when the subcommand is chosen, its parse callback stores the work to do in `action`.
 #pragma once
 
-#include <functional>
-
 #include <CLI/CLI.hpp>
+#include <functional>
 
 namespace pmbc::app {
 

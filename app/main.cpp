@@ -1,10 +1,10 @@
 // pmbc: process-model-based control of wastewater pH (Williams 1989), the command line.
-#include <iostream>
-
 #include <CLI/CLI.hpp>
+#include <iostream>
 
 #include "cli_error.hpp"
 #include "commands.hpp"
+#include "io/version.hpp"
 
 int main(int argc, char** argv) {
   using namespace pmbc::app;
@@ -36,9 +36,9 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    app.exit(e);  // prints the message and the usage hint
+    app.exit(e);        // prints the message and the usage hint
     return kExitUsage;  // CLI11 would return 100+; every parse error is a usage error
-  } catch (const InputError& e) {
+  } catch (const pmbc::io::InputError& e) {
     std::cerr << "pmbc: error: " << e.what() << "\n";
     return kExitUsage;
   }

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <memory>
 
 #include "cli_error.hpp"
 
@@ -26,15 +27,13 @@ std::string Clock(double s) {
 }  // namespace
 
 ProgressMode ParseProgressMode(const std::string& text) {
-  if (text == "auto") return ProgressMode::kAuto;
-  if (text == "bar") return ProgressMode::kBar;
-  if (text == "lines") return ProgressMode::kLines;
-  if (text == "none") return ProgressMode::kNone;
-  throw InputError("--progress '" + text + "': choose auto, bar, lines or none");
+  if (const auto mode = kProgressModeNames.Find(text)) return *mode;
+  throw io::InputError("--progress '" + text + "': choose " + kProgressModeNames.Choices());
 }
 
 Progress::Progress(int total, ProgressMode mode) : total_(total), mode_(mode) {
-  if (mode_ == ProgressMode::kAuto) mode_ = ::isatty(STDERR_FILENO) ? ProgressMode::kBar : ProgressMode::kLines;
+  if (mode_ == ProgressMode::kAuto)
+    mode_ = ::isatty(STDERR_FILENO) ? ProgressMode::kBar : ProgressMode::kLines;
   start_ = last_draw_ = std::chrono::steady_clock::now();
 }
 
@@ -42,7 +41,12 @@ std::string Progress::Text(int done, int total, int failed, double elapsed_s) {
   char buf[160];
   const double rate = elapsed_s > 0 ? done / elapsed_s : 0.0;
   const double left = rate > 0 ? (total - done) / rate : NAN;
-  std::snprintf(buf, sizeof buf, "%d/%d cases  %.3g cases/s  about %s left", done, total, rate,
+  std::snprintf(buf,
+                sizeof buf,
+                "%d/%d cases  %.3g cases/s  about %s left",
+                done,
+                total,
+                rate,
                 done == total ? "0:00" : Clock(left).c_str());
   std::string s = buf;
   if (failed > 0) s += "  (" + std::to_string(failed) + " failed)";
@@ -60,22 +64,33 @@ void Progress::Update(int done, int failed) {
     const int filled = static_cast<int>(static_cast<long long>(kWidth) * done / total_);
     std::string bar(static_cast<std::size_t>(filled), '#');
     bar += std::string(static_cast<std::size_t>(kWidth - filled), '-');
-    std::cerr << "\rpmbc batch: [" << bar << "] " << Text(done, total_, failed, elapsed) << "\x1b[K" << std::flush;
+    std::cerr << "\rpmbc batch: [" << bar << "] " << Text(done, total_, failed, elapsed) << "\x1b[K"
+              << std::flush;
     drawn_ = true;
     return;
   }
   // Lines: one at every tenth of the cases.
   bool print = false;
-  while (next_line_decile_ <= 10 && static_cast<long long>(done) * 10 >= static_cast<long long>(next_line_decile_) * total_) {
+  while (next_line_decile_ <= 10 &&
+         static_cast<long long>(done) * 10 >= static_cast<long long>(next_line_decile_) * total_) {
     ++next_line_decile_;
     print = true;
   }
-  if (print) std::cerr << "pmbc batch: " << Text(done, total_, failed, elapsed) << "\n" << std::flush;
+  if (print)
+    std::cerr << "pmbc batch: " << Text(done, total_, failed, elapsed) << "\n" << std::flush;
 }
 
 void Progress::Finish() {
   if (drawn_) std::cerr << "\n" << std::flush;
   drawn_ = false;
+}
+
+batch::ProgressCallback ProgressCallbackFor(int total, ProgressMode mode) {
+  auto progress = std::make_shared<Progress>(total, mode);
+  return [progress, total](int stored, int failed) {
+    progress->Update(stored, failed);
+    if (stored == total) progress->Finish();
+  };
 }
 
 }  // namespace pmbc::app

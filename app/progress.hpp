@@ -3,11 +3,19 @@
 #pragma once
 
 #include <chrono>
+#include <functional>
 #include <string>
+
+#include "batch/runner.hpp"
+#include "common/name_table.hpp"
 
 namespace pmbc::app {
 
 enum class ProgressMode { kAuto, kBar, kLines, kNone };
+inline constexpr NameTable<ProgressMode> kProgressModeNames{{{ProgressMode::kAuto, "auto"},
+                                                             {ProgressMode::kBar, "bar"},
+                                                             {ProgressMode::kLines, "lines"},
+                                                             {ProgressMode::kNone, "none"}}};
 
 //! Parses "auto", "bar", "lines" or "none"; throws InputError naming --progress.
 ProgressMode ParseProgressMode(const std::string& text);
@@ -32,5 +40,9 @@ class Progress {
   std::chrono::steady_clock::time_point start_;
   std::chrono::steady_clock::time_point last_draw_;
 };
+
+//! A progress display of `total` results as a batch::ProgressCallback: it updates a
+//! Progress and ends its line when the last result is stored.
+batch::ProgressCallback ProgressCallbackFor(int total, ProgressMode mode);
 
 }  // namespace pmbc::app

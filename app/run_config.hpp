@@ -2,15 +2,14 @@
 // translation into a Scenario. Shared by `pmbc run` and later batch commands.
 #pragma once
 
+#include <CLI/CLI.hpp>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <string>
 
-#include <CLI/CLI.hpp>
-#include <nlohmann/json.hpp>
-
 #include "control/closed_loop.hpp"
-#include "scenario.hpp"
+#include "scenario/scenario.hpp"
 
 namespace pmbc::app {
 
@@ -19,7 +18,7 @@ struct RunFlag {
   const char* flag;  //!< e.g. "--k2"
   const char* key;   //!< the scenario key it sets, e.g. "controller.k2_base"
   const char* help;
-  bool is_switch;    //!< a flag without a value (sets the key to true)
+  bool is_switch;  //!< a flag without a value (sets the key to true)
 };
 
 //! Every flag of `pmbc run` that sets a scenario key, in the order they are applied.
@@ -42,13 +41,13 @@ void AddFlagOptions(CLI::App& sub, const std::vector<RunFlag>& flags, FlagValues
 
 //! Sets the scenario key of every flag given, in order, with the file's checks; throws
 //! InputError naming the flag and key. (--ida-ph-error-test takes on or off.)
-void ApplyFlags(Scenario& sc, const std::vector<RunFlag>& flags, const FlagValues& v);
+void ApplyFlags(scenario::Scenario& sc, const std::vector<RunFlag>& flags, const FlagValues& v);
 
 //! Settings of a run as given on the command line. A scenario (built-in or file) sets
 //! everything first; the flags given then override its keys, with the file's checks.
 struct RunConfig {
-  std::string scenario = "step";            //!< regulatory | step | ramp | FILE.toml
-  FlagValues flags;                          //!< the RunFlags() given
+  std::string scenario = "step";  //!< regulatory | step | ramp | FILE.toml
+  FlagValues flags;               //!< the RunFlags() given
   std::string csv_path;
   std::string summary_path;
   std::string inputs_path;  //!< --record-inputs: the mixers' inputs of every pass
@@ -57,7 +56,7 @@ struct RunConfig {
 
 //! The parsed run.
 struct RunSetup {
-  Scenario scenario;
+  scenario::Scenario scenario;
   const control::ClosedLoopOptions& options() const { return scenario.options; }
 };
 
@@ -66,18 +65,5 @@ void AddRunConfigOptions(CLI::App& sub, RunConfig& cfg);
 
 //! Checks every setting and builds the run; throws InputError naming the flag and key.
 RunSetup MakeRunSetup(const RunConfig& cfg);
-
-//! The engine's counters for the summary (the IDA ones for the ida engine only).
-nlohmann::ordered_json EngineCountersJson(const model::EngineStats& e, model::EngineKind kind);
-
-//! The summary's "failure": where and why the engine failed, and its state there.
-nlohmann::ordered_json FailureJson(const model::EngineFailureInfo& f, bool blender);
-
-//! The JSON summary: measures, counters and every setting (no wall-clock time). With a
-//! failure: status "failed", the failure, and the measures of the passes completed.
-nlohmann::ordered_json SummaryJson(const RunConfig& cfg,
-                                   const RunSetup& setup,
-                                   const control::ClosedLoopSummary& s,
-                                   const model::EngineFailureInfo* failure = nullptr);
 
 }  // namespace pmbc::app

@@ -12,11 +12,11 @@ foreach(src ${accuracy_sources})
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE pmbc_control)
 endforeach()
-# The paired closed loops build their runs as `pmbc run` does (app/scenario.hpp) and use
-# app/stats.hpp for the intervals; both studies write their CSV with app/atomic_file.hpp.
-target_link_libraries(accuracy_paired_engines PRIVATE pmbc_app)
-target_link_libraries(accuracy_work_precision PRIVATE pmbc_app)
+# The paired closed loops build their runs as `pmbc run` does (scenario/scenario.hpp) and use
+# batch/stats.hpp for the intervals; both studies write their CSV with io/atomic_file.hpp.
+target_link_libraries(accuracy_paired_engines PRIVATE pmbc_batch)
+target_link_libraries(accuracy_work_precision PRIVATE pmbc_control pmbc_io)
 
-# bm_batch times the batch's pieces (app/batch_runner.hpp, app/results_db.hpp): it needs the app library.
-target_link_libraries(bm_batch PRIVATE pmbc_app)
+# bm_batch times the batch's pieces (batch/runner.hpp, batch/results_db.hpp): it needs pmbc_batch.
+target_link_libraries(bm_batch PRIVATE pmbc_batch)
 target_compile_definitions(bm_batch PRIVATE PMBC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -46,8 +46,11 @@ Recording Record(std::int64_t seed, model::EngineKind engine) {
 }
 
 std::array<double, 5> Values(const model::MixerState& m) {
-  return {m.composition.weak_acid, m.composition.strong_acid, m.composition.salt,
-          m.composition.base, m.temperature_k};
+  return {m.composition.weak_acid,
+          m.composition.strong_acid,
+          m.composition.salt,
+          m.composition.base,
+          m.temperature_k};
 }
 
 double MaxRelDiff(const model::PlantState& a, const model::PlantState& b, bool blender) {
@@ -73,16 +76,20 @@ void Semigroup() {
     for (int i = 0; i < 20000; ++i) {
       model::MixerInputs in;
       in.influent.flow_lpm = 1.0 + 2.0 * rng.Uniform();
-      in.influent.composition = {.weak_acid = 0.1 * rng.Uniform(), .strong_acid = 0.02 * rng.Uniform(),
-                                 .salt = 0.01 * rng.Uniform(), .base = 0.0};
+      in.influent.composition = {.weak_acid = 0.1 * rng.Uniform(),
+                                 .strong_acid = 0.02 * rng.Uniform(),
+                                 .salt = 0.01 * rng.Uniform(),
+                                 .base = 0.0};
       in.influent.temperature_k = 280.0 + 50.0 * rng.Uniform();
       const double bf = 1.5 * rng.Uniform();
       in.base_flow_1_lpm = bf * rng.Uniform();
       in.base_flow_2_lpm = (i % 5 == 0) ? 0.0 : ((i % 5 == 1) ? 1e-9 : bf - in.base_flow_1_lpm);
       model::PlantState s0 = model::ListingInitialState();
       for (model::MixerState* m : {&s0.mixers[0], &s0.mixers[1], &s0.blender}) {
-        m->composition = {.weak_acid = 0.1 * rng.Uniform(), .strong_acid = 0.02 * rng.Uniform(),
-                          .salt = 0.01 * rng.Uniform(), .base = 0.1 * rng.Uniform()};
+        m->composition = {.weak_acid = 0.1 * rng.Uniform(),
+                          .strong_acid = 0.02 * rng.Uniform(),
+                          .salt = 0.01 * rng.Uniform(),
+                          .base = 0.1 * rng.Uniform()};
         m->temperature_k = 280.0 + 50.0 * rng.Uniform();
       }
       model::PlantParams p;
@@ -121,11 +128,13 @@ void SteadyStateStudy() {
       const model::PlantState ss = model::SteadyState(in, p);
       double worst = 0.0;
       const std::array<const model::MixerState*, 3> va = {&s.mixers[0], &s.mixers[1], &s.blender};
-      const std::array<const model::MixerState*, 3> vb = {&ss.mixers[0], &ss.mixers[1], &ss.blender};
+      const std::array<const model::MixerState*, 3> vb = {
+          &ss.mixers[0], &ss.mixers[1], &ss.blender};
       for (std::size_t i = 0; i < (blender ? 3u : 2u); ++i) {
         const auto x = Values(*va[i]), y = Values(*vb[i]);
         for (std::size_t k = 0; k < 5; ++k) {
-          worst = std::max(worst, std::abs(x[k] - y[k]) / std::max({std::abs(x[k]), std::abs(y[k]), 1e-12}));
+          worst = std::max(
+              worst, std::abs(x[k] - y[k]) / std::max({std::abs(x[k]), std::abs(y[k]), 1e-12}));
         }
       }
       char c[48];
@@ -147,11 +156,14 @@ void Balance(const Recording& rec) {
         const model::PlantState before = engine.state();
         const model::PlantState integral = model::ExactIntervalIntegral(before, in, p);
         (void)engine.Step(in);
-        model::AddPass(b, in, p, before, engine.state(), blender ? integral.blender : integral.mixers[1]);
+        model::AddPass(
+            b, in, p, before, engine.state(), blender ? integral.blender : integral.mixers[1]);
       }
       for (std::size_t q = 0; q < model::kConservedCount; ++q) {
         const auto c = static_cast<model::Conserved>(q);
-        Emit("balance", "exact" + tag, "residual_over_scale_q" + std::to_string(q),
+        Emit("balance",
+             "exact" + tag,
+             "residual_over_scale_q" + std::to_string(q),
              std::abs(b.Residual(c)) / b.Scale(c));
       }
     }
@@ -177,8 +189,10 @@ void Balance(const Recording& rec) {
       }
       for (std::size_t q = 0; q < model::kConservedCount; ++q) {
         const auto c = static_cast<model::Conserved>(q);
-        Emit("balance", "thesis_n" + std::to_string(n) + tag,
-             "residual_over_scale_q" + std::to_string(q), std::abs(b.Residual(c)) / b.Scale(c));
+        Emit("balance",
+             "thesis_n" + std::to_string(n) + tag,
+             "residual_over_scale_q" + std::to_string(q),
+             std::abs(b.Residual(c)) / b.Scale(c));
       }
     }
   }
@@ -191,13 +205,17 @@ void Convergence(const Recording& rec) {
   for (const model::ReplayPass& r : exact.passes) {
     for (const model::MixerState& m : r.state.mixers) {
       const model::Composition& c = m.composition;
-      scale = {std::max(scale[0], c.weak_acid), std::max(scale[1], c.strong_acid),
-               std::max(scale[2], c.salt), std::max(scale[3], c.base)};
+      scale = {std::max(scale[0], c.weak_acid),
+               std::max(scale[1], c.strong_acid),
+               std::max(scale[2], c.salt),
+               std::max(scale[3], c.base)};
     }
   }
   double previous = 0.0;
   for (int n : {1, 10, 100, 1000}) {
-    const model::ReplayResult euler = model::Replay(rec.inputs, model::EngineKind::kThesis, p,
+    const model::ReplayResult euler = model::Replay(rec.inputs,
+                                                    model::EngineKind::kThesis,
+                                                    p,
                                                     model::ListingInitialState(),
                                                     model::EulerSubsteps(n));
     double worst = 0.0, worst_t = 0.0;
@@ -206,11 +224,14 @@ void Convergence(const Recording& rec) {
       for (std::size_t m = 0; m < 2; ++m) {
         const model::Composition& a = euler.passes[i].state.mixers[m].composition;
         const model::Composition& b = exact.passes[i].state.mixers[m].composition;
-        worst = std::max({worst, std::abs(a.weak_acid - b.weak_acid) / scale[0],
+        worst = std::max({worst,
+                          std::abs(a.weak_acid - b.weak_acid) / scale[0],
                           std::abs(a.strong_acid - b.strong_acid) / scale[1],
-                          std::abs(a.salt - b.salt) / scale[2], std::abs(a.base - b.base) / scale[3]});
-        worst_t = std::max(worst_t, std::abs(euler.passes[i].state.mixers[m].temperature_k -
-                                             exact.passes[i].state.mixers[m].temperature_k));
+                          std::abs(a.salt - b.salt) / scale[2],
+                          std::abs(a.base - b.base) / scale[3]});
+        worst_t = std::max(worst_t,
+                           std::abs(euler.passes[i].state.mixers[m].temperature_k -
+                                    exact.passes[i].state.mixers[m].temperature_k));
       }
       dph.push_back(std::abs(euler.passes[i].values.ph[2] - exact.passes[i].values.ph[2]));
     }
@@ -237,7 +258,8 @@ void RoundTrip() {
         worst = std::max(worst, std::abs(rec.ph[i][k] - r.passes[i].values.ph[k]));
       }
     }
-    Emit("roundtrip", "seed" + std::to_string(seed), "max_abs_dph_exact_run_vs_exact_replay", worst);
+    Emit(
+        "roundtrip", "seed" + std::to_string(seed), "max_abs_dph_exact_run_vs_exact_replay", worst);
   }
 }
 

@@ -71,9 +71,9 @@ int Agreement(const std::string& path) {
           dj[j] = 1.0 / (h * (h - kw / h + d.base[j]));
         }
         const double ratio = dj[1] / dj[2];
-        csv << seed << ',' << r.time_s << ',' << d.ph[0] << ',' << d.ph[1] << ',' << d.ph[2]
-            << ',' << ratio << ',' << t.converged << ',' << t.exgrt_clamped << ',' << t.acid.af
-            << ',' << t.acid.dgf << ',' << c.acid.af << ',' << c.acid.dgf << ','
+        csv << seed << ',' << r.time_s << ',' << d.ph[0] << ',' << d.ph[1] << ',' << d.ph[2] << ','
+            << ratio << ',' << t.converged << ',' << t.exgrt_clamped << ',' << t.acid.af << ','
+            << t.acid.dgf << ',' << c.acid.af << ',' << c.acid.dgf << ','
             << estimation::ToString(c.status) << ',' << cost_thesis << ',' << c.cost << '\n';
         if (t.converged && !t.exgrt_clamped && c.usable()) {
           const std::string phase = r.time_s < 400.0    ? "1: t < 400 s"
@@ -99,8 +99,8 @@ int Agreement(const std::string& path) {
               << m.ceres_not_worse << "\n";
   }
   for (const auto& [bin, m] : by_ratio) {
-    std::cout << "  D2/D3 in [1e" << bin << ", 1e" << bin + 1 << "): n " << m.n
-              << ", max |dAf|/Af " << m.daf << ", max |ddGf| " << m.ddgf << " cal/mol\n";
+    std::cout << "  D2/D3 in [1e" << bin << ", 1e" << bin + 1 << "): n " << m.n << ", max |dAf|/Af "
+              << m.daf << ", max |ddGf| " << m.ddgf << " cal/mol\n";
   }
   return 0;
 }
@@ -145,8 +145,8 @@ int StandardErrors(const std::string& path) {
                           {{.af = 0.03, .dgf = 7000.0}, 0.6}};
   constexpr int kFits = 400;
   for (const Point& p : points) {
-    for (auto residual : {estimation::ResidualKind::kPh,
-                          estimation::ResidualKind::kInvertedEquilibrium}) {
+    for (auto residual :
+         {estimation::ResidualKind::kPh, estimation::ResidualKind::kInvertedEquilibrium}) {
       estimation::EstimatorOptions o;
       o.residual = residual;
       o.covariance_scaling = residual == estimation::ResidualKind::kPh
@@ -178,12 +178,12 @@ int StandardErrors(const std::string& path) {
       const double n = static_cast<double>(af.size());
       csv << estimation::ToString(residual) << ',' << estimation::ToString(o.covariance_scaling)
           << ',' << p.truth.af << ',' << p.truth.dgf << ',' << p.bf << ',' << d0.ph[2] << ','
-          << af.size() << ',' << at_truth.af_standard_error << ','
-          << at_truth.dgf_standard_error << ',' << std::sqrt(var_af / n) << ','
-          << std::sqrt(var_dgf / n) << ',' << sd(af) << ',' << sd(dgf) << '\n';
-      std::cout << estimation::ToString(residual) << " (" << estimation::ToString(o.covariance_scaling)
-                << "), effluent pH " << d0.ph[2] << ": SE at truth / MC sd: Af "
-                << at_truth.af_standard_error / sd(af) << ", dGf "
+          << af.size() << ',' << at_truth.af_standard_error << ',' << at_truth.dgf_standard_error
+          << ',' << std::sqrt(var_af / n) << ',' << std::sqrt(var_dgf / n) << ',' << sd(af) << ','
+          << sd(dgf) << '\n';
+      std::cout << estimation::ToString(residual) << " ("
+                << estimation::ToString(o.covariance_scaling) << "), effluent pH " << d0.ph[2]
+                << ": SE at truth / MC sd: Af " << at_truth.af_standard_error / sd(af) << ", dGf "
                 << at_truth.dgf_standard_error / sd(dgf) << "; rms reported SE / MC sd: Af "
                 << std::sqrt(var_af / n) / sd(af) << ", dGf " << std::sqrt(var_dgf / n) / sd(dgf)
                 << " (" << af.size() << " fits)\n";

@@ -35,16 +35,18 @@ std::vector<model::MixerInputs> Record(std::int64_t seed, bool blender = false) 
   o.plant.blender = blender;
   model::QBasicRandom rng(static_cast<double>(seed));
   std::vector<model::MixerInputs> v;
-  control::RunClosedLoop(o, rng, [&v](const control::PassRecord& p) {
-    v.push_back(control::MixerInputsOf(p));
-  });
+  control::RunClosedLoop(
+      o, rng, [&v](const control::PassRecord& p) { v.push_back(control::MixerInputsOf(p)); });
   return v;
 }
 
 // One IDA replay against the exact one: errors at every point, work, or the failure.
-void Compare(const std::string& study, const std::string& c,
-             const std::vector<model::MixerInputs>& inputs, const model::ReplayResult& exact,
-             const model::IdaOptions& o, bool blender = false) {
+void Compare(const std::string& study,
+             const std::string& c,
+             const std::vector<model::MixerInputs>& inputs,
+             const model::ReplayResult& exact,
+             const model::IdaOptions& o,
+             bool blender = false) {
   model::PlantParams p;
   p.blender = blender;
   model::EngineOptions eo;
@@ -130,17 +132,22 @@ void Rtol(const Fixture& f) {
 // The algebraic unknowns: pH with the log-ratio or the charge-balance residual, or (x, delta);
 // each with the default (scalar) restart and with IDACalcIC.
 void Formulation(const Fixture& f) {
-  for (auto form : {model::IdaFormulation::kPhLogRatio, model::IdaFormulation::kPhChargeBalance,
+  for (auto form : {model::IdaFormulation::kPhLogRatio,
+                    model::IdaFormulation::kPhChargeBalance,
                     model::IdaFormulation::kXDelta}) {
-    for (auto restart : {model::IdaRestart::kScalar, model::IdaRestart::kCalcIcSlope,
+    for (auto restart : {model::IdaRestart::kScalar,
+                         model::IdaRestart::kCalcIcSlope,
                          model::IdaRestart::kCalcIc}) {
       for (double rtol : {1e-6, 1e-8}) {
         model::IdaOptions o;
         o.formulation = form;
         o.restart = restart;
         o.rtol = rtol;
-        Compare("formulation", model::ToString(form) + "_" + model::ToString(restart) + "_rtol" + Sci(rtol),
-                f.inputs, f.exact, o);
+        Compare("formulation",
+                model::ToString(form) + "_" + model::ToString(restart) + "_rtol" + Sci(rtol),
+                f.inputs,
+                f.exact,
+                o);
       }
     }
   }
@@ -149,18 +156,22 @@ void Formulation(const Fixture& f) {
 // The restart and the first step after it, at the default rtol; the prototype's procedure
 // is calc-ic + last.
 void Restart(const Fixture& f) {
-  for (auto restart : {model::IdaRestart::kScalar, model::IdaRestart::kCalcIcSlope,
-                       model::IdaRestart::kCalcIc}) {
-    for (auto step : {model::IdaInitialStep::kCurvature, model::IdaInitialStep::kLast,
+  for (auto restart :
+       {model::IdaRestart::kScalar, model::IdaRestart::kCalcIcSlope, model::IdaRestart::kCalcIc}) {
+    for (auto step : {model::IdaInitialStep::kCurvature,
+                      model::IdaInitialStep::kLast,
                       model::IdaInitialStep::kIda}) {
       for (bool ph_in : {true, false}) {
         model::IdaOptions o;
         o.restart = restart;
         o.initial_step = step;
         o.ph_in_error_test = ph_in;
-        Compare("restart",
-                model::ToString(restart) + "_" + model::ToString(step) + (ph_in ? "_ph_in" : "_ph_out"),
-                f.inputs, f.exact, o);
+        Compare(
+            "restart",
+            model::ToString(restart) + "_" + model::ToString(step) + (ph_in ? "_ph_in" : "_ph_out"),
+            f.inputs,
+            f.exact,
+            o);
       }
     }
   }
@@ -181,9 +192,12 @@ void TightPh(const Fixture& f) {
         o.rtol = rtol;
         o.atol_ph = atol_ph;
         o.max_steps = max_steps;
-        Compare("tight_ph_in",
-                "maxsteps" + std::to_string(max_steps) + "_rtol" + Sci(rtol) + "_atolph" + Sci(atol_ph),
-                f.inputs, f.exact, o);
+        Compare(
+            "tight_ph_in",
+            "maxsteps" + std::to_string(max_steps) + "_rtol" + Sci(rtol) + "_atolph" + Sci(atol_ph),
+            f.inputs,
+            f.exact,
+            o);
       }
     }
   }
@@ -208,8 +222,11 @@ void Seeds(const Fixture& f) {
 
 int main(int argc, char** argv) {
   const std::vector<std::pair<std::string, std::function<void(const Fixture&)>>> studies = {
-      {"rtol", Rtol}, {"formulation", Formulation}, {"restart", Restart},
-      {"tight_ph_in", TightPh}, {"seeds", Seeds}};
+      {"rtol", Rtol},
+      {"formulation", Formulation},
+      {"restart", Restart},
+      {"tight_ph_in", TightPh},
+      {"seeds", Seeds}};
   const Fixture f;
   std::printf("study,case,measure,value\n");
   for (const auto& [name, run] : studies) {

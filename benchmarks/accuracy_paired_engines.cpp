@@ -26,11 +26,11 @@
 #include <thread>
 #include <vector>
 
-#include "atomic_file.hpp"
+#include "batch/stats.hpp"
 #include "control/closed_loop.hpp"
+#include "io/atomic_file.hpp"
 #include "model/random.hpp"
-#include "scenario.hpp"
-#include "stats.hpp"
+#include "scenario/scenario.hpp"
 
 namespace {
 
@@ -75,11 +75,11 @@ struct Run {
 
 void Execute(Run& r) {
   try {
-    app::Scenario sc = app::BuiltinScenario(r.scenario);
+    scenario::Scenario sc = scenario::BuiltinScenario(r.scenario);
     sc.rng = model::RandomKind::kPcg64;
     sc.seed = r.seed;
     sc.options.engine = r.engine;
-    app::FinishScenario(sc);
+    scenario::FinishScenario(sc);
     const std::unique_ptr<model::RandomStream> rng = model::MakeRandomStream(sc.rng, sc.seed);
     const control::ClosedLoopSummary s = control::RunClosedLoop(sc.options, *rng);
     for (const MeasureDef& m : Measures()) r.values.push_back(m.get(s));
@@ -97,9 +97,9 @@ std::string G(double v) {
   return b;
 }
 
-// Whole or not at all (app/atomic_file.hpp).
+// Whole or not at all (io/atomic_file.hpp).
 void Write(const std::filesystem::path& path, const std::string& text) {
-  app::WriteFileAtomically(path.string(), [&text](std::ostream& out) { out << text; });
+  io::WriteFileAtomically(path.string(), [&text](std::ostream& out) { out << text; });
 }
 
 int Usage(const std::string& msg) {
@@ -222,11 +222,12 @@ int main(int argc, char** argv) {
           vb.push_back(rb.values[m]);
           max_abs = std::max(max_abs, std::abs(d.back()));
         }
-        const app::SampleStats st = app::Describe(d);
+        const batch::SampleStats st = batch::Describe(d);
         ds << kScenarios[s] << ',' << model::ToString(p.a) << '-' << model::ToString(p.b) << ','
-           << Measures()[m].name << ',' << st.n << ',' << failed << ',' << G(app::Describe(va).mean)
-           << ',' << G(app::Describe(vb).mean) << ',' << G(st.mean) << ',' << G(st.sd) << ','
-           << G(st.low()) << ',' << G(st.high()) << ',' << G(max_abs) << '\n';
+           << Measures()[m].name << ',' << st.n << ',' << failed << ','
+           << G(batch::Describe(va).mean) << ',' << G(batch::Describe(vb).mean) << ',' << G(st.mean)
+           << ',' << G(st.sd) << ',' << G(st.low()) << ',' << G(st.high()) << ',' << G(max_abs)
+           << '\n';
       }
     }
   }

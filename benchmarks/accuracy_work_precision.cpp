@@ -44,8 +44,8 @@
 #include <string>
 #include <vector>
 
-#include "atomic_file.hpp"
 #include "control/closed_loop.hpp"
+#include "io/atomic_file.hpp"
 #include "model/equilibrium.hpp"
 #include "model/exact_mixer.hpp"
 #include "model/random.hpp"
@@ -104,9 +104,8 @@ std::vector<model::MixerInputs> RecordStepLoop() {
   o.engine = model::EngineKind::kExact;
   model::QBasicRandom rng(747.0);
   std::vector<model::MixerInputs> v;
-  control::RunClosedLoop(o, rng, [&v](const control::PassRecord& p) {
-    v.push_back(control::MixerInputsOf(p));
-  });
+  control::RunClosedLoop(
+      o, rng, [&v](const control::PassRecord& p) { v.push_back(control::MixerInputsOf(p)); });
   return v;
 }
 
@@ -457,9 +456,9 @@ void WritePlant(std::ostream& os, const std::vector<Case>& cases) {
   }
 }
 
-// Whole or not at all (app/atomic_file.hpp).
+// Whole or not at all (io/atomic_file.hpp).
 void Write(const std::filesystem::path& path, const std::string& text) {
-  app::WriteFileAtomically(path.string(), [&text](std::ostream& out) { out << text; });
+  io::WriteFileAtomically(path.string(), [&text](std::ostream& out) { out << text; });
 }
 
 int Usage(const char* msg) {

@@ -11,13 +11,13 @@
 #include <filesystem>
 #include <string>
 
-#include "batch_runner.hpp"
-#include "results_db.hpp"
-#include "study.hpp"
+#include "batch/results_db.hpp"
+#include "batch/runner.hpp"
+#include "batch/study.hpp"
 
 namespace {
 
-using namespace pmbc::app;
+using namespace pmbc::batch;
 
 const Study& Table65() {
   static const Study st = LoadStudyFile(PMBC_SOURCE_DIR "/studies/table-6-5.toml");

@@ -18,6 +18,7 @@
 #include "model/composition.hpp"
 #include "model/equilibrium.hpp"
 #include "model/equilibrium_thesis.hpp"
+#include "model/influent.hpp"
 #include "model/water.hpp"
 #include "model/weak_acid.hpp"
 
@@ -25,8 +26,8 @@ namespace {
 
 using namespace pmbc;
 
-constexpr double kTemperatureK = 298.0;
-constexpr double kDg = 5000.0;
+constexpr double kTemperatureK = model::kBaseCaseTemperatureK;
+constexpr double kDg = model::kBaseCaseDgCalPerMol;
 
 struct Stream {
   model::Composition c;
@@ -39,7 +40,7 @@ Stream AtPh(double ph) {
   s.ka = model::DissociationConstant(kDg, kTemperatureK);
   s.kw = model::WaterIonProduct(kTemperatureK);
   const double h = std::pow(10.0, -ph);
-  s.c = {.weak_acid = 0.05, .strong_acid = 0.0055, .salt = 0.005, .base = 0.0};
+  s.c = model::kBaseCaseComposition;
   const double x = (s.ka * s.c.weak_acid - h * s.c.salt) / (s.ka + h);
   const double eps = s.c.strong_acid + s.kw / h + x - h;
   if (eps >= 0.0) {

@@ -3,9 +3,9 @@
 //   cmake --build build -j2 && build/benchmarks/bm_estimator
 // The data: the readings the base-case controller fitted at t = 84.2 s with seed 747
 // (effluent near 7, first composition), where AdaptPar converges in 15 iterations.
-#include <string>
-
 #include <benchmark/benchmark.h>
+
+#include <string>
 
 #include "control/closed_loop.hpp"
 #include "estimation/estimator_ceres.hpp"
@@ -29,7 +29,8 @@ EstimationData OperatingPoint() {
                         .split = 0.6};
 }
 
-const FictitiousAcid kPrevious{.af = 0.0555, .dgf = 4750.0};
+// The controller's model before the fit: the listing's start.
+const FictitiousAcid kPrevious = pmbc::estimation::kInitialAcid;
 
 void BM_AdaptPar(benchmark::State& state) {
   const EstimationData d = OperatingPoint();
@@ -93,7 +94,9 @@ void BM_ClosedLoopStep(benchmark::State& state) {
   }
   state.counters["iae"] = s.iae;
   state.counters["fits"] = s.fits.Total();
-  state.SetLabel(state.range(0) == 0 ? "thesis" : state.range(0) == 1 ? "ceres inverted" : "ceres ph");
+  state.SetLabel(state.range(0) == 0   ? "thesis"
+                 : state.range(0) == 1 ? "ceres inverted"
+                                       : "ceres ph");
 }
 BENCHMARK(BM_ClosedLoopStep)->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
 

@@ -25,9 +25,8 @@ std::vector<model::MixerInputs> RecordStep(model::EngineKind engine) {
   model::QBasicRandom rng(747.0);
   control::ClosedLoopOptions o;
   o.engine = engine;
-  control::RunClosedLoop(o, rng, [&v](const control::PassRecord& r) {
-    v.push_back(control::MixerInputsOf(r));
-  });
+  control::RunClosedLoop(
+      o, rng, [&v](const control::PassRecord& r) { v.push_back(control::MixerInputsOf(r)); });
   return v;
 }
 
@@ -40,9 +39,8 @@ const std::vector<model::MixerInputs>& StepInputs() {
   static const std::vector<model::MixerInputs> inputs = [] {
     std::vector<model::MixerInputs> v;
     model::QBasicRandom rng(747.0);
-    control::RunClosedLoop({}, rng, [&v](const control::PassRecord& r) {
-      v.push_back(control::MixerInputsOf(r));
-    });
+    control::RunClosedLoop(
+        {}, rng, [&v](const control::PassRecord& r) { v.push_back(control::MixerInputsOf(r)); });
     return v;
   }();
   return inputs;
@@ -55,7 +53,8 @@ void ReplayThrough(benchmark::State& state, model::EngineKind kind, int substeps
   const model::EngineOptions options = model::EulerSubsteps(substeps);
   model::EngineStats stats;
   for (auto _ : state) {
-    const model::ReplayResult r = model::Replay(inputs, kind, p, model::ListingInitialState(), options);
+    const model::ReplayResult r =
+        model::Replay(inputs, kind, p, model::ListingInitialState(), options);
     benchmark::DoNotOptimize(r.passes.back().values.ph[2]);
     stats = r.stats;
   }
@@ -67,8 +66,12 @@ void ReplayThrough(benchmark::State& state, model::EngineKind kind, int substeps
       benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 
-void BM_ReplayStepExact(benchmark::State& s) { ReplayThrough(s, model::EngineKind::kExact, 1, false); }
-void BM_ReplayStepThesis(benchmark::State& s) { ReplayThrough(s, model::EngineKind::kThesis, 1, false); }
+void BM_ReplayStepExact(benchmark::State& s) {
+  ReplayThrough(s, model::EngineKind::kExact, 1, false);
+}
+void BM_ReplayStepThesis(benchmark::State& s) {
+  ReplayThrough(s, model::EngineKind::kThesis, 1, false);
+}
 void BM_ReplayStepExactBlender(benchmark::State& s) {
   ReplayThrough(s, model::EngineKind::kExact, 1, true);
 }

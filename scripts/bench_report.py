@@ -495,7 +495,7 @@ def build(a):
       f"seeds 1-{nseeds} of the PCG64 stream, every seed through the thesis, exact and ida (rtol 1e-7) "
       "engines with the same random draws (the engine draws none); each run is "
       "`pmbc run --scenario S --rng pcg64 --seed K --engine E`. The differences are paired by seed; "
-      "the interval is Student's t at 95 % over the seeds (`app/stats.hpp`). Runs that failed: "
+      "the interval is Student's t at 95 % over the seeds (`src/batch/stats.hpp`). Runs that failed: "
       f"{len(failed)}" + (" (" + ", ".join(f"{r['scenario']} seed {r['seed']} {r['engine']}" for r in failed) + ")" if failed else "") + ".\n")
     w(f"![paired differences]({img_rel}/paired_differences.png)\n")
     for s in scen:

@@ -2,7 +2,8 @@
 # Installs the Debian 12 packages pmbc needs to build and test; only those missing.
 # Harmless to run again: it runs `apt-get update` once (only when something is
 # missing) and installs only what is not installed yet.
-#   bash scripts/install-deps.sh          the plain build (no MPI)
+#   bash scripts/install-deps.sh          the plain build (no MPI), with the Python module
+#                                         (pandas, optional for to_pandas(): apt-get install python3-pandas)
 #   bash scripts/install-deps.sh fuzz     and clang and its runtime (libFuzzer, ASan, UBSan), for `make fuzz`
 #   bash scripts/install-deps.sh --mpi    and OpenMPI, for pmbc-mpi (cmake -DPMBC_MPI=ON; make test-mpi)
 set -euo pipefail
@@ -23,7 +24,9 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev libtomlplusplus-dev nlohmann-json3-dev
   python3 python3-matplotlib
+  pybind11-dev python3-dev python3-numpy python3-pytest
   libsqlite3-dev
+  clang-format
 )
 if [ "$with_fuzz" -eq 1 ]; then
   packages+=(clang libclang-rt-14-dev)

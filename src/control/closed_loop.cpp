@@ -48,8 +48,8 @@ ClosedLoopSummary RunClosedLoop(const ClosedLoopOptions& o,
   if (o.controller_kind == ControllerKind::kPi) {
     PiOptions pi = o.pi;
     if (std::isnan(pi.kc) || std::isnan(pi.ti_s)) {
-      const Fopdt m = IdentifyFopdt(o.plant, o.instruments, o.valve, o.initial_base_flow_lpm,
-                                    pi.split);
+      const Fopdt m =
+          IdentifyFopdt(o.plant, o.instruments, o.valve, o.initial_base_flow_lpm, pi.split);
       TuneSimc(m, pi);
       sum.pi_model = m;
     }

@@ -6,8 +6,8 @@
 
 #include <array>
 #include <functional>
-#include <utility>
 #include <limits>
+#include <utility>
 
 #include "control/controller.hpp"
 #include "control/pi.hpp"
@@ -17,8 +17,8 @@
 #include "model/influent.hpp"
 #include "model/instruments.hpp"
 #include "model/mixer.hpp"
-#include "model/random.hpp"
 #include "model/plant_engine.hpp"
+#include "model/random.hpp"
 #include "model/valve.hpp"
 
 namespace pmbc::control {
@@ -33,12 +33,12 @@ struct ClosedLoopOptions {
   model::InstrumentOptions instruments;
   model::ValveOptions valve;
   ControllerKind controller_kind = ControllerKind::kPmbc;
-  SupervisorOptions controller;  //!< the PMBC supervisor's settings
-  PiOptions pi;                  //!< the PI baseline's (kc, ti NaN: SIMC at the start)
-  double duration_s = 1800.0;            //!< round(D / dt) - 1 passes (8999 for 1800 s) [s]
-  double initial_base_flow_lpm = 1.11;   //!< bfc = bfsp = 1.11D0 [L/min]
-  double iae_start_s = 200.0;            //!< IAE counts control instants with time > this [s]
-  double iae_alt_end_s = 1700.0;         //!< iae_0_1700 counts those with time <= this [s]
+  SupervisorOptions controller;         //!< the PMBC supervisor's settings
+  PiOptions pi;                         //!< the PI baseline's (kc, ti NaN: SIMC at the start)
+  double duration_s = 1800.0;           //!< round(D / dt) - 1 passes (8999 for 1800 s) [s]
+  double initial_base_flow_lpm = 1.11;  //!< bfc = bfsp = 1.11D0 [L/min]
+  double iae_start_s = 200.0;           //!< IAE counts control instants with time > this [s]
+  double iae_alt_end_s = 1700.0;        //!< iae_0_1700 counts those with time <= this [s]
 };
 
 //! nullopt when valid, else what is wrong.
@@ -49,28 +49,28 @@ int PassCount(const ClosedLoopOptions& o);
 
 //! The values after one pass (row k of the run CSV is pass k + 1).
 struct PassRecord {
-  double time_s = 0.0;                 //!< the listing's `time` during the pass [s]
-  std::array<double, 3> ph{};          //!< true pH at influent, midpoint, effluent [-]
-  std::array<double, 3> ph_measured{}; //!< lagged + noise [-]
-  std::array<double, 3> ph_filtered{}; //!< 0.6/0.4 filtered [-]
-  double base_flow_sp_lpm = 0.0;       //!< set point after the pass [L/min]
-  double base_flow_lpm = 0.0;          //!< valve output, as the next pass uses it [L/min]
-  double split = 0.0;                  //!< as the next pass uses it [-]
-  double af_fict = 0.0;                //!< fictitious acid Af [mol/L]
-  double dg_fict = 0.0;                //!< fictitious acid dGf [cal/mol]
-  double iae = 0.0;                    //!< running IAE [pH s]
-  model::Influent influent;            //!< true influent of the pass
-  double base_flow_1_lpm = 0.0;        //!< BF1 into mixer 1 during the pass [L/min]
-  double base_flow_2_lpm = 0.0;        //!< BF2 into mixer 2 during the pass [L/min]
-  double t_mid_k = 0.0, t_out_k = 0.0; //!< mixer temperatures [K]
-  double ph_blend = 0.0;               //!< true pH leaving the blender (NaN without one) [-]
+  double time_s = 0.0;                      //!< the listing's `time` during the pass [s]
+  std::array<double, 3> ph{};               //!< true pH at influent, midpoint, effluent [-]
+  std::array<double, 3> ph_measured{};      //!< lagged + noise [-]
+  std::array<double, 3> ph_filtered{};      //!< 0.6/0.4 filtered [-]
+  double base_flow_sp_lpm = 0.0;            //!< set point after the pass [L/min]
+  double base_flow_lpm = 0.0;               //!< valve output, as the next pass uses it [L/min]
+  double split = 0.0;                       //!< as the next pass uses it [-]
+  double af_fict = 0.0;                     //!< fictitious acid Af [mol/L]
+  double dg_fict = 0.0;                     //!< fictitious acid dGf [cal/mol]
+  double iae = 0.0;                         //!< running IAE [pH s]
+  model::Influent influent;                 //!< true influent of the pass
+  double base_flow_1_lpm = 0.0;             //!< BF1 into mixer 1 during the pass [L/min]
+  double base_flow_2_lpm = 0.0;             //!< BF2 into mixer 2 during the pass [L/min]
+  double t_mid_k = 0.0, t_out_k = 0.0;      //!< mixer temperatures [K]
+  double ph_blend = 0.0;                    //!< true pH leaving the blender (NaN without one) [-]
   double e_mid_est = 0.0, e_out_est = 0.0;  //!< CalBase's base estimates [mol/L]
   double wastewater_flow_filt_lpm = 0.0;    //!< eafcf [L/min]
   double base_flow_filt_lpm = 0.0;          //!< ebfcf [L/min]
-  double sv = 0.0;                     //!< filtered sd of effluent pH [pH]
-  double ph_ss_target = 0.0;           //!< last GMC target [pH]
+  double sv = 0.0;                          //!< filtered sd of effluent pH [pH]
+  double ph_ss_target = 0.0;                //!< last GMC target [pH]
   bool control_instant = false;
-  bool adapted = false;                //!< the estimator ran in this pass
+  bool adapted = false;  //!< the estimator ran in this pass
 };
 
 //! The mixers' inputs during the pass `r`: what an open-loop replay of the run steps with.
@@ -89,9 +89,9 @@ struct ClosedLoopSummary {
   double iae_0_1700 = 0.0;  //!< the same over control instants with time <= 1700 s (6.5)
   double iae_true = 0.0;    //!< as iae with the true effluent pH
   int control_instants = 0;
-  int adaptpar_calls = 0;          //!< AdaptPar calls (thesis estimator only)
+  int adaptpar_calls = 0;  //!< AdaptPar calls (thesis estimator only)
   int adaptpar_not_converged = 0;
-  FitCounts fits;                  //!< parameterizations by outcome, either estimator
+  FitCounts fits;                     //!< parameterizations by outcome, either estimator
   int parameterization_episodes = 0;  //!< runs of consecutive control instants with a fit
   double base_used_l = 0.0;           //!< titrant through the valve [L]
   double base_used_mol = 0.0;         //!< [mol]
@@ -113,13 +113,13 @@ struct ClosedLoopSummary {
   //! Time with the base flow set point at 0 L/min after a pass (SSINV's result clipped) [s].
   double time_setpoint_zero_s = 0.0;
   int samples_temperature_outside_fit = 0;  //!< passes with any T outside 273-333 K
-  int influent_clips = 0;             //!< concentrations clipped at zero (count)
-  int influent_flow_clips = 0;        //!< passes whose wastewater flow was clipped at zero
+  int influent_clips = 0;                   //!< concentrations clipped at zero (count)
+  int influent_flow_clips = 0;              //!< passes whose wastewater flow was clipped at zero
   //! Passes whose BF_sp was clipped to 0 or max: control instants, and with the ratio action
   //! between instants (ratio_between_instants) the passes between them too.
   int setpoint_clips = 0;
-  int target_clips = 0;               //!< control instants whose GMC pH_ss was clipped to 0-14
-  int readings_ph_outside_0_14 = 0;   //!< passes with a pH reading outside 0-14 (e.g. a bias)
+  int target_clips = 0;              //!< control instants whose GMC pH_ss was clipped to 0-14
+  int readings_ph_outside_0_14 = 0;  //!< passes with a pH reading outside 0-14 (e.g. a bias)
   //! Passes with the filtered wastewater flow reading <= 0 L/min (e.g. a flow-meter bias): the
   //! control law divides by it (ratio = BF_sp / AF) as the listing does.
   int wastewater_flow_readings_nonpositive = 0;

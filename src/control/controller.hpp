@@ -6,6 +6,7 @@
 #include <limits>
 #include <string>
 
+#include "common/name_table.hpp"
 #include "estimation/base_balance.hpp"
 #include "estimation/estimator_ceres.hpp"
 
@@ -13,12 +14,12 @@ namespace pmbc::control {
 
 //! What a controller reads each pass (all measured; nothing of the true plant).
 struct ControllerInputs {
-  double ph_out_measured = 7.0;          //!< ephoutc [pH]
-  std::array<double, 3> ph_filtered{};   //!< ephincf, eph2cf, ephoutcf [pH]
-  double wastewater_flow_lpm = 2.0;      //!< eafcf, filtered [L/min]
-  double base_flow_lpm = 1.11;           //!< ebfcf, filtered [L/min]
-  double influent_temperature_k = 298.0; //!< etinc [K]
-  double effluent_temperature_k = 298.0; //!< etoutc [K]
+  double ph_out_measured = 7.0;           //!< ephoutc [pH]
+  std::array<double, 3> ph_filtered{};    //!< ephincf, eph2cf, ephoutcf [pH]
+  double wastewater_flow_lpm = 2.0;       //!< eafcf, filtered [L/min]
+  double base_flow_lpm = 1.11;            //!< ebfcf, filtered [L/min]
+  double influent_temperature_k = 298.0;  //!< etinc [K]
+  double effluent_temperature_k = 298.0;  //!< etoutc [K]
 };
 
 //! What one pass of a controller did, and its state after it (for the run's records).
@@ -28,9 +29,9 @@ struct ControllerStep {
   double error = 0.0;            //!< e = setpoint - pH_out,measured at the instant [pH]
   double setpoint_lpm = 0.0;     //!< base flow set point after the pass [L/min]
   double split = 0.6;            //!< split as the next pass uses it [-]
-  double af_fict = std::numeric_limits<double>::quiet_NaN();   //!< model Af [mol/L]
-  double dg_fict = std::numeric_limits<double>::quiet_NaN();   //!< model dGf [cal/mol]
-  double sv = std::numeric_limits<double>::quiet_NaN();        //!< filtered sd of pH_out [pH]
+  double af_fict = std::numeric_limits<double>::quiet_NaN();       //!< model Af [mol/L]
+  double dg_fict = std::numeric_limits<double>::quiet_NaN();       //!< model dGf [cal/mol]
+  double sv = std::numeric_limits<double>::quiet_NaN();            //!< filtered sd of pH_out [pH]
   double ph_ss_target = std::numeric_limits<double>::quiet_NaN();  //!< GMC target [pH]
   bool setpoint_clipped = false;  //!< the base flow set point was clipped to 0 or the maximum
   bool target_clipped = false;    //!< the GMC target pH_ss was clipped to [0, 14] (pmbc only)
@@ -74,7 +75,15 @@ enum class ControllerKind {
   kPi,    //!< a PI loop on effluent pH (the conventional baseline)
 };
 
-ControllerKind ParseControllerKind(const std::string& name);  //!< "pmbc" or "pi"
-std::string ToString(ControllerKind kind);
+inline constexpr NameTable<ControllerKind> kControllerNames{
+    {{ControllerKind::kPmbc, "pmbc"}, {ControllerKind::kPi, "pi"}}};
+
+//! "pmbc" or "pi"; throws std::invalid_argument naming the choices.
+inline ControllerKind ParseControllerKind(const std::string& name) {
+  return kControllerNames.Parse(name, "controller");
+}
+inline std::string ToString(ControllerKind kind) {
+  return std::string(kControllerNames.Name(kind));
+}
 
 }  // namespace pmbc::control

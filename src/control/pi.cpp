@@ -18,11 +18,13 @@ class MidpointStream final : public model::RandomStream {
 };
 
 // The first time y crosses y0 + f (y1 - y0), linearly interpolated [s].
-double CrossingTime(const std::vector<double>& t, const std::vector<double>& y, double target,
+double CrossingTime(const std::vector<double>& t,
+                    const std::vector<double>& y,
+                    double target,
                     bool rising) {
   for (std::size_t i = 1; i < y.size(); ++i) {
-    const bool crossed = rising ? (y[i - 1] < target && y[i] >= target)
-                                : (y[i - 1] > target && y[i] <= target);
+    const bool crossed =
+        rising ? (y[i - 1] < target && y[i] >= target) : (y[i - 1] > target && y[i] <= target);
     if (crossed) return t[i - 1] + (t[i] - t[i - 1]) * (target - y[i - 1]) / (y[i] - y[i - 1]);
   }
   throw std::runtime_error("IdentifyFopdt: the step response never crossed its 28/63 % levels");
@@ -38,7 +40,8 @@ Fopdt IdentifyFopdt(const model::PlantParams& plant,
                     const StepTestOptions& options) {
   model::PlantParams p = plant;
   p.blender = false;
-  const std::unique_ptr<model::PlantEngine> engine = model::MakeEngine(model::EngineKind::kThesis, p);
+  const std::unique_ptr<model::PlantEngine> engine =
+      model::MakeEngine(model::EngineKind::kThesis, p);
   const model::InfluentSchedule schedule = model::RegulatorySchedule();
   model::InfluentDrifts no_drift;  // stays zero: no Update
   model::InstrumentState lags;
@@ -59,8 +62,7 @@ Fopdt IdentifyFopdt(const model::PlantParams& plant,
     in.base_flow_1_lpm = bfc * split;
     in.base_flow_2_lpm = bfc * (1.0 - split);
     const model::PointValues pv = engine->Step(in);
-    const model::Readings r =
-        model::Measure(in.influent.flow_lpm, bfc, pv.ph, lags, zero, inst);
+    const model::Readings r = model::Measure(in.influent.flow_lpm, bfc, pv.ph, lags, zero, inst);
     const bool stepped = i >= settle;
     bfc = model::ValveStep(bfc, stepped ? u1 : u0, valve);
     if (i == settle - 1) y0 = r.ph[2];
@@ -98,7 +100,8 @@ std::optional<std::string> Validate(const PiOptions& o) {
   return std::nullopt;
 }
 
-PiController::PiController(const PiOptions& options) : o_(options), u_(options.initial_setpoint_lpm) {
+PiController::PiController(const PiOptions& options)
+    : o_(options), u_(options.initial_setpoint_lpm) {
   if (auto err = Validate(o_)) throw std::invalid_argument(*err);
   if (std::isnan(o_.kc) || std::isnan(o_.ti_s)) {
     throw std::invalid_argument("PiController: kc and ti_s must be set (TuneSimc)");

@@ -42,13 +42,13 @@ Fopdt IdentifyFopdt(const model::PlantParams& plant,
 
 //! PI settings. kc and ti NaN: tuned by SIMC from IdentifyFopdt at the start of the run.
 struct PiOptions {
-  double setpoint_ph = 7.0;   //!< [pH]
-  double kc = std::numeric_limits<double>::quiet_NaN();    //!< [L/min per pH]
-  double ti_s = std::numeric_limits<double>::quiet_NaN();  //!< integral time [s]
-  double tauc_s = std::numeric_limits<double>::quiet_NaN(); //!< SIMC closed-loop time; NaN = theta
-  double period_s = 1.0;      //!< control period, as the supervisor's [s]
-  double split = 0.6;         //!< fixed split [-]
-  double base_flow_max_lpm = 1.5;  //!< output clamp [0, max] [L/min]
+  double setpoint_ph = 7.0;                                  //!< [pH]
+  double kc = std::numeric_limits<double>::quiet_NaN();      //!< [L/min per pH]
+  double ti_s = std::numeric_limits<double>::quiet_NaN();    //!< integral time [s]
+  double tauc_s = std::numeric_limits<double>::quiet_NaN();  //!< SIMC closed-loop time; NaN = theta
+  double period_s = 1.0;               //!< control period, as the supervisor's [s]
+  double split = 0.6;                  //!< fixed split [-]
+  double base_flow_max_lpm = 1.5;      //!< output clamp [0, max] [L/min]
   double initial_setpoint_lpm = 1.11;  //!< [L/min]
 };
 

@@ -4,6 +4,8 @@
 
 #include <cmath>
 
+#include "common/name_table.hpp"
+
 namespace pmbc::control {
 
 //! When the model is re-parameterized. [W89 5.1, Table 6.6]
@@ -17,17 +19,19 @@ enum class SteadyStateLoss {
   kSvAbove,      //!< sv > sv_lost (0.22, Table 6.6's footnote)
   kPhDeviation,  //!< |pH_out - pH_at_ss| > ph_deviation_lost (0.5; chapter 7's proposal)
 };
+inline constexpr NameTable<SteadyStateLoss> kSteadyStateLossNames{
+    {{SteadyStateLoss::kSvAbove, "sv"}, {SteadyStateLoss::kPhDeviation, "ph_deviation"}}};
 
 //! Settings of steady-state detection and of the trigger.
 struct TriggerOptions {
   TriggerKind kind = TriggerKind::kEverySteadyInstant;
   SteadyStateLoss loss = SteadyStateLoss::kSvAbove;
-  double sv_lost = 0.22;            //!< trigger 2's loss threshold on sv [pH]
-  double ph_deviation_lost = 0.5;   //!< chapter 7's loss threshold on |pH_out - pH_at_ss| [pH]
+  double sv_lost = 0.22;           //!< trigger 2's loss threshold on sv [pH]
+  double ph_deviation_lost = 0.5;  //!< chapter 7's loss threshold on |pH_out - pH_at_ss| [pH]
   //! Chapter 7: also parameterize when the filtered effluent leaves setpoint +- band, once at
   //! each exit (or at every control instant outside the band with band_every_instant).
   bool band_exit = false;
-  double band = 1.0;                //!< [pH]
+  double band = 1.0;  //!< [pH]
   bool band_every_instant = false;
   //! Chapter 7: keep the integral of the control law at a parameterization instead of
   //! zeroing it (the listing zeroes it).

@@ -3,6 +3,8 @@
 
 #include <string>
 
+#include "common/name_table.hpp"
+
 namespace pmbc::control {
 
 enum class SplitMode {
@@ -10,8 +12,14 @@ enum class SplitMode {
   kComputed,  //!< the listing's split calculator (Appendix G as printed)
 };
 
-SplitMode ParseSplitMode(const std::string& name);  //!< "fixed" or "computed"
-std::string ToString(SplitMode mode);
+inline constexpr NameTable<SplitMode> kSplitModeNames{
+    {{SplitMode::kFixed, "fixed"}, {SplitMode::kComputed, "computed"}}};
+
+//! "fixed" or "computed"; throws std::invalid_argument naming the choices.
+inline SplitMode ParseSplitMode(const std::string& name) {
+  return kSplitModeNames.Parse(name, "split mode");
+}
+inline std::string ToString(SplitMode mode) { return std::string(kSplitModeNames.Name(mode)); }
 
 //! Split settings.
 struct SplitOptions {
@@ -26,7 +34,9 @@ struct SplitOptions {
 //! One step of the split calculator: [PMBC.BAS Sprvsr; W89 App. G]
 //!   splitn = BF(mid target) / BF_sp (1 when BF_sp = 0), clipped to [min, max]
 //!   split  = 0.6 split + 0.4 splitn
-inline double NextSplit(double split, double mid_target_flow_lpm, double setpoint_lpm,
+inline double NextSplit(double split,
+                        double mid_target_flow_lpm,
+                        double setpoint_lpm,
                         const SplitOptions& o) {
   double splitn = setpoint_lpm == 0.0 ? 1.0 : mid_target_flow_lpm / setpoint_lpm;
   if (splitn < o.min) {

@@ -30,24 +30,6 @@ std::optional<std::string> Validate(const GmcOptions& o) {
   return std::nullopt;
 }
 
-SplitMode ParseSplitMode(const std::string& name) {
-  if (name == "fixed") return SplitMode::kFixed;
-  if (name == "computed") return SplitMode::kComputed;
-  throw std::invalid_argument("unknown split mode '" + name + "'; choose fixed or computed");
-}
-
-std::string ToString(SplitMode mode) { return mode == SplitMode::kFixed ? "fixed" : "computed"; }
-
-EstimatorKind ParseEstimatorKind(const std::string& name) {
-  if (name == "thesis") return EstimatorKind::kThesis;
-  if (name == "ceres") return EstimatorKind::kCeres;
-  throw std::invalid_argument("unknown estimator '" + name + "'; choose thesis or ceres");
-}
-
-std::string ToString(EstimatorKind kind) {
-  return kind == EstimatorKind::kThesis ? "thesis" : "ceres";
-}
-
 void FitCounts::Count(estimation::EstimationStatus status) {
   switch (status) {
     case estimation::EstimationStatus::kConverged:
@@ -152,14 +134,13 @@ ControllerStep Supervisor::Step(double time_s,
   ratio_ = ebfsp_ / eafcf;
 
   if (ShouldParameterize(in, delbfsp)) {
-    const estimation::ThesisEstimatorData data{
-        .ph = in.ph_filtered,
-        .base = base.e,
-        .influent_temperature_k = in.influent_temperature_k,
-        .effluent_temperature_k = in.effluent_temperature_k,
-        .wastewater_flow_lpm = eafcf,
-        .base_flow_lpm = in.base_flow_lpm,
-        .split = split_};
+    const estimation::ThesisEstimatorData data{.ph = in.ph_filtered,
+                                               .base = base.e,
+                                               .influent_temperature_k = in.influent_temperature_k,
+                                               .effluent_temperature_k = in.effluent_temperature_k,
+                                               .wastewater_flow_lpm = eafcf,
+                                               .base_flow_lpm = in.base_flow_lpm,
+                                               .split = split_};
     if (o_.estimator_kind == EstimatorKind::kThesis) {
       const estimation::ThesisEstimatorResult r = estimation::AdaptPar(acid_, data, o_.estimator);
       acid_ = r.acid;  // used whatever happened, as the listing does
@@ -232,13 +213,5 @@ void Supervisor::Snapshot(ControllerStep& step) const {
   step.sv = filter_.sv;
   step.ph_ss_target = phss_;
 }
-
-ControllerKind ParseControllerKind(const std::string& name) {
-  if (name == "pmbc") return ControllerKind::kPmbc;
-  if (name == "pi") return ControllerKind::kPi;
-  throw std::invalid_argument("unknown controller '" + name + "'; choose pmbc or pi");
-}
-
-std::string ToString(ControllerKind kind) { return kind == ControllerKind::kPmbc ? "pmbc" : "pi"; }
 
 }  // namespace pmbc::control

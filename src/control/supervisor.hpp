@@ -6,6 +6,7 @@
 #include <optional>
 #include <string>
 
+#include "common/name_table.hpp"
 #include "control/controller.hpp"
 #include "control/gmc.hpp"
 #include "control/reparam_trigger.hpp"
@@ -14,6 +15,7 @@
 #include "estimation/estimator_ceres.hpp"
 #include "estimation/estimator_thesis.hpp"
 #include "estimation/fictitious_acid.hpp"
+#include "model/influent.hpp"
 
 namespace pmbc::control {
 
@@ -23,10 +25,17 @@ enum class EstimatorKind {
   kCeres,   //!< estimation::Estimate; only kConverged fits replace the model
 };
 
-//! Parses "thesis" or "ceres"; throws std::invalid_argument naming the choices.
-EstimatorKind ParseEstimatorKind(const std::string& name);
-std::string ToString(EstimatorKind kind);
+//! The estimators' names, shared with `pmbc estimate --estimator` and with the forms of the
+//! estimator study (estimation::kStudyFormNames).
+inline constexpr NameTable<EstimatorKind> kEstimatorNames{
+    {{EstimatorKind::kThesis, estimation::kThesisEstimatorName},
+     {EstimatorKind::kCeres, estimation::kCeresEstimatorName}}};
 
+//! Parses "thesis" or "ceres"; throws std::invalid_argument naming the choices.
+inline EstimatorKind ParseEstimatorKind(const std::string& name) {
+  return kEstimatorNames.Parse(name, "estimator");
+}
+inline std::string ToString(EstimatorKind kind) { return std::string(kEstimatorNames.Name(kind)); }
 
 //! Every setting of the controller; defaults are the base-case controller of section 6.1.
 struct SupervisorOptions {
@@ -37,7 +46,7 @@ struct SupervisorOptions {
   EstimatorKind estimator_kind = EstimatorKind::kThesis;
   estimation::ThesisEstimatorOptions estimator;  //!< AdaptPar's settings (kThesis)
   estimation::EstimatorOptions ceres;            //!< the Ceres estimator's (kCeres)
-  estimation::BaseBalanceOptions base_balance;  //!< the controller's assumed V and bc
+  estimation::BaseBalanceOptions base_balance;   //!< the controller's assumed V and bc
   estimation::SsinvDenominator ssinv_denominator = estimation::SsinvDenominator::kListing;
   double base_flow_max_lpm = 1.5;  //!< clip of BF_sp to [0, 1.5] [L/min]
   //! DEVIATION [SPEC 2.5], option only: the text's ratio action, BF_sp = ratio AF at every
@@ -45,7 +54,8 @@ struct SupervisorOptions {
   bool ratio_between_instants = false;
   estimation::FictitiousAcid initial_acid;  //!< afic = 5.55D-2, gfic = 4.75D3
   double initial_setpoint_lpm = 1.11;       //!< ebfsp = 1.11D0 [L/min]
-  double initial_wastewater_flow_lpm = 2.0; //!< afc = 2.0D0, for ratio = bfsp/afc [L/min]
+  double initial_wastewater_flow_lpm =
+      model::kBaseCaseFlowLpm;  //!< afc = 2.0D0, for ratio = bfsp/afc [L/min]
 };
 
 //! nullopt when valid, else what is wrong (names the setting, its unit, the allowed range).
@@ -67,12 +77,12 @@ class Supervisor final : public Controller {
             .fits = fits_};
   }
 
-  double setpoint_lpm() const { return ebfsp_; }    //!< ebfsp, the base flow set point [L/min]
+  double setpoint_lpm() const { return ebfsp_; }  //!< ebfsp, the base flow set point [L/min]
   const estimation::FictitiousAcid& acid() const { return acid_; }
   const SteadyStateFilter& filter() const { return filter_; }
-  double ph_ss_target() const { return phss_; }     //!< last GMC target [pH]
-  double error_integral() const { return eint_; }   //!< [pH s]
-  const FitCounts& fit_counts() const { return fits_; }   //!< either estimator
+  double ph_ss_target() const { return phss_; }          //!< last GMC target [pH]
+  double error_integral() const { return eint_; }        //!< [pH s]
+  const FitCounts& fit_counts() const { return fits_; }  //!< either estimator
 
  private:
   //! The re-parameterization decision at a control instant (trigger 1 or 2, chapter 7).

@@ -1,10 +1,15 @@
-add_library(pmbc_estimation
+pmbc_add_library(estimation
+  batch_estimate.cpp
+  ceres_fit_problem.cpp
   estimator_ceres.cpp
+  estimator_covariance.cpp
+  estimator_monte_carlo.cpp
+  estimator_replay.cpp
   estimator_study.cpp
+  estimator_study_summary.cpp
   estimator_thesis.cpp
   fictitious_acid.cpp
   identifiability.cpp
 )
-target_include_directories(pmbc_estimation PUBLIC ${PROJECT_SOURCE_DIR}/src)
 # Ceres is public: residuals.hpp uses ceres::Jet, estimator_ceres.hpp uses Eigen.
 target_link_libraries(pmbc_estimation PUBLIC pmbc_model Ceres::ceres Eigen3::Eigen)

@@ -4,22 +4,28 @@
 // both take the same data. [W89 5.1, App. F; SPEC 2.3; docs/estimation.md]
 #pragma once
 
+#include <Eigen/Core>
 #include <array>
 #include <limits>
 #include <optional>
 #include <span>
 #include <string>
+#include <string_view>
 
-#include <Eigen/Core>
-
+#include "common/name_table.hpp"
 #include "estimation/estimator_thesis.hpp"
 #include "estimation/fictitious_acid.hpp"
+#include "model/instruments.hpp"
 
 namespace pmbc::estimation {
 
 //! The inputs of either estimator: the three filtered readings, CalBase's base estimates,
 //! the temperatures and the flows (the same struct AdaptPar reads).
 using EstimationData = ThesisEstimatorData;
+
+//! The Ceres estimator's name wherever an estimator is chosen (control::kEstimatorNames); the
+//! estimator study names its Ceres forms by their residual (kResidualNames, kStudyFormNames).
+inline constexpr std::string_view kCeresEstimatorName = "ceres";
 
 //! Which residual is minimised.
 enum class ResidualKind {
@@ -29,6 +35,8 @@ enum class ResidualKind {
   //! Model pH minus reading, over the readings' sd: the likelihood under the meter noise.
   kPh,
 };
+inline constexpr NameTable<ResidualKind> kResidualNames{
+    {{ResidualKind::kInvertedEquilibrium, "inverted"}, {ResidualKind::kPh, "ph"}}};
 
 //! Loss applied to each point's squared residual s = r_i^2 (ceres::LossFunction).
 enum class LossKind {
@@ -36,6 +44,8 @@ enum class LossKind {
   kHuber,    //!< rho(s) = s for s <= a^2, else 2 a sqrt(s) - a^2 (a = loss_scale)
   kCauchy,   //!< rho(s) = a^2 log(1 + s / a^2)
 };
+inline constexpr NameTable<LossKind> kLossNames{
+    {{LossKind::kTrivial, "trivial"}, {LossKind::kHuber, "huber"}, {LossKind::kCauchy, "cauchy"}}};
 
 //! How the covariance of (Af, dGf) is formed from C = (J'J)^-1 (Ceres Covariance).
 enum class CovarianceScaling {
@@ -47,6 +57,9 @@ enum class CovarianceScaling {
   //! With three points s^2 has one degree of freedom.
   kResidualVariance,
 };
+inline constexpr NameTable<CovarianceScaling> kCovarianceScalingNames{
+    {{CovarianceScaling::kRaw, "raw"},
+     {CovarianceScaling::kResidualVariance, "residual-variance"}}};
 
 //! Where the minimiser starts.
 enum class StartKind {
@@ -56,6 +69,9 @@ enum class StartKind {
   //! The given start (the controller's current model), mapped into the bounds.
   kGiven,
 };
+//! "previous": the given start is the model in force (the scenario key and `pmbc estimate`).
+inline constexpr NameTable<StartKind> kStartNames{
+    {{StartKind::kClosedForm, "closed-form"}, {StartKind::kGiven, "previous"}}};
 
 //! Box on the parameters, in their natural units; applied to log10 Af and pKa_f.
 struct ParameterBounds {
@@ -64,6 +80,16 @@ struct ParameterBounds {
   double dgf_min = 0.0;    //!< [cal/mol]; 0 is AdaptPar's clamp exp(dGf/RT) >= 1
   double dgf_max = 2.0e4;  //!< [cal/mol]; pKa_f 14.7 at 298 K
 };
+
+//! sd of the filtered pH readings [pH]: the meters' noise sd (kPhMeterSd, 0.12) through the
+//! 0.6/0.4 filter, 0.12 * 0.6 / sqrt(1 - 0.4^2) = 0.0785584 to 6 digits. [SPEC 1.3, 1.7]
+inline constexpr double kFilteredPhSd = 0.0785584;
+// kFilteredPhSd^2 (1 - 0.4^2) / 0.6^2 = kPhMeterSd^2, to the 6 digits written (1e-6).
+static_assert(kFilteredPhSd * kFilteredPhSd * (1.0 - 0.4 * 0.4) >
+                      (1.0 - 2e-6) * 0.6 * 0.6 * model::kPhMeterSd * model::kPhMeterSd &&
+                  kFilteredPhSd * kFilteredPhSd * (1.0 - 0.4 * 0.4) <
+                      (1.0 + 2e-6) * 0.6 * 0.6 * model::kPhMeterSd * model::kPhMeterSd,
+              "kFilteredPhSd is kPhMeterSd through the 0.6/0.4 filter");
 
 //! Settings of the Ceres estimator.
 struct EstimatorOptions {
@@ -76,9 +102,8 @@ struct EstimatorOptions {
   //! 3 w_i / sum w) and applied as sqrt(w_i') r_i, so equal weights whiten the pH residual.
   std::array<double, kNumPoints> weights = {1.0, 1.0, 1.0};
   ParameterBounds bounds;
-  //! sd of the readings fitted [pH]: 0.12 sd meter noise through the 0.6/0.4 filter,
-  //! 0.12 * 0.6 / sqrt(1 - 0.4^2) = 0.0785584 (AdaptPar's readings are filtered). [SPEC 1.3]
-  double ph_sd = 0.0785584;
+  //! sd of the readings fitted [pH]: the filtered readings' (AdaptPar's readings are filtered).
+  double ph_sd = kFilteredPhSd;
   StartKind start = StartKind::kClosedForm;
   CovarianceScaling covariance_scaling = CovarianceScaling::kRaw;
   bool compute_covariance = true;      //!< Ceres Covariance (DENSE_SVD) at the solution
@@ -106,6 +131,11 @@ enum class EstimationStatus {
   kRankDeficient,  //!< J at the solution is rank-deficient: (Af, dGf) not identifiable
   kFailed,         //!< no convergence, evaluation failure, or invalid data
 };
+inline constexpr NameTable<EstimationStatus> kEstimationStatusNames{
+    {{EstimationStatus::kConverged, "converged"},
+     {EstimationStatus::kOnBound, "on_bound"},
+     {EstimationStatus::kRankDeficient, "rank_deficient"},
+     {EstimationStatus::kFailed, "failed"}}};
 
 //! Which bounds are active at the solution.
 struct ActiveBounds {
@@ -173,11 +203,11 @@ EstimationResult Estimate(const EstimationData& data,
 //! One reading of a batch fit (EstimateObservations): any number of them, each with its own
 //! dilution, temperature and weight. [W89 Eq. 3.4.11]
 struct Observation {
-  double ph = 7.0;             //!< the reading pH_i [-]
-  double base = 0.0;           //!< base concentration e_i at the reading [mol/L]
-  double dilution = 1.0;       //!< Af_i / Af, in (0, 1] [-]
+  double ph = 7.0;               //!< the reading pH_i [-]
+  double base = 0.0;             //!< base concentration e_i at the reading [mol/L]
+  double dilution = 1.0;         //!< Af_i / Af, in (0, 1] [-]
   double temperature_k = 298.0;  //!< T_i: Kw(T_i) and Ka_f = exp(-dGf / (R T_i)) [K]
-  double weight = 1.0;         //!< relative weight w_i >= 0 (normalised to mean 1) [-]
+  double weight = 1.0;           //!< relative weight w_i >= 0 (normalised to mean 1) [-]
 };
 
 //! The controller's three readings as observations: dilution from the flows (DilutedAf),
@@ -223,13 +253,24 @@ CovarianceResult EstimateCovariance(const EstimationData& data,
                                     const FictitiousAcid& acid);
 
 //! Parsers for the command line (throw std::invalid_argument naming the choices).
-ResidualKind ParseResidualKind(const std::string& name);            //!< inverted | ph
-LossKind ParseLossKind(const std::string& name);                    //!< trivial | huber | cauchy
-CovarianceScaling ParseCovarianceScaling(const std::string& name);  //!< raw | residual-variance
-std::string ToString(ResidualKind kind);
-std::string ToString(LossKind kind);
-std::string ToString(CovarianceScaling scaling);
-std::string ToString(EstimationStatus status);
+inline ResidualKind ParseResidualKind(const std::string& name) {  //!< inverted | ph
+  return kResidualNames.Parse(name, "residual");
+}
+inline LossKind ParseLossKind(const std::string& name) {  //!< trivial | huber | cauchy
+  return kLossNames.Parse(name, "loss");
+}
+//! raw | residual-variance
+inline CovarianceScaling ParseCovarianceScaling(const std::string& name) {
+  return kCovarianceScalingNames.Parse(name, "covariance scaling");
+}
+inline std::string ToString(ResidualKind kind) { return std::string(kResidualNames.Name(kind)); }
+inline std::string ToString(LossKind kind) { return std::string(kLossNames.Name(kind)); }
+inline std::string ToString(CovarianceScaling scaling) {
+  return std::string(kCovarianceScalingNames.Name(scaling));
+}
+inline std::string ToString(EstimationStatus status) {
+  return std::string(kEstimationStatusNames.Name(status));
+}
 std::string ToString(const ActiveBounds& bounds);  //!< e.g. "dgf_lower", "none"
 
 }  // namespace pmbc::estimation

@@ -1,12 +1,15 @@
+// Studies of the estimators: the true readings of a multicomponent wastewater at a steady
+// operating point, the estimator forms and weight sets under study, one fit of a study with
+// its set point and delta-method covariance, and the pH-meter noise of the readings.
+// [W89 5.1, 5.3, 6.8; SPEC 2.1-2.3; docs/estimation.md section 10]
 #include "estimation/estimator_study.hpp"
 
+#include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <sstream>
 #include <stdexcept>
-
-#include <Eigen/LU>
 
 #include "model/equilibrium.hpp"
 #include "model/units.hpp"
@@ -74,8 +77,6 @@ StudyFit FitOnce(const EstimationData& data,
   f.bf_sp_lpm = SetPointAt(f.acid, data, options).bf_lpm;
   return f;
 }
-
-Eigen::Vector3d Values(const StudyFit& f) { return {f.acid.af, f.acid.dgf, f.bf_sp_lpm}; }
 
 }  // namespace
 
@@ -161,26 +162,6 @@ EstimationData TrueReadings(const TrueWastewater& w, const OperatingPoint& op) {
   return d;
 }
 
-StudyForm ParseStudyForm(const std::string& name) {
-  if (name == "thesis") return StudyForm::kThesis;
-  if (name == "inverted") return StudyForm::kInverted;
-  if (name == "ph") return StudyForm::kPh;
-  throw std::invalid_argument("unknown estimator form '" + name +
-                              "'; choose thesis, inverted or ph");
-}
-
-std::string ToString(StudyForm form) {
-  switch (form) {
-    case StudyForm::kThesis:
-      return "thesis";
-    case StudyForm::kInverted:
-      return "inverted";
-    case StudyForm::kPh:
-      return "ph";
-  }
-  return "?";
-}
-
 std::string WeightsLabel(const std::array<double, kNumPoints>& weights) {
   std::ostringstream os;
   os << weights[0] << '/' << weights[1] << '/' << weights[2];
@@ -241,31 +222,11 @@ StudyFit FitForStudy(const EstimationData& data,
     const StudyFit fu = FitOnce(up, config, options, f.acid);
     const StudyFit fd = FitOnce(dn, config, options, f.acid);
     if (!fu.usable || !fd.usable) return f;
-    g.col(static_cast<Eigen::Index>(j)) = (Values(fu) - Values(fd)) / (2.0 * h);
+    g.col(static_cast<Eigen::Index>(j)) = (FitValues(fu) - FitValues(fd)) / (2.0 * h);
   }
   f.delta = options.ph_sd * options.ph_sd * g * g.transpose();
   f.has_delta = f.delta.allFinite();
   return f;
-}
-
-NoiseKind ParseNoiseKind(const std::string& name) {
-  if (name == "rhinehart") return NoiseKind::kRhinehart;
-  if (name == "box-muller") return NoiseKind::kBoxMuller;
-  throw std::invalid_argument("unknown noise '" + name + "'; choose rhinehart or box-muller");
-}
-
-std::string ToString(NoiseKind kind) {
-  return kind == NoiseKind::kRhinehart ? "rhinehart" : "box-muller";
-}
-
-ReadingKind ParseReadingKind(const std::string& name) {
-  if (name == "filtered") return ReadingKind::kFiltered;
-  if (name == "raw") return ReadingKind::kRaw;
-  throw std::invalid_argument("unknown readings '" + name + "'; choose filtered or raw");
-}
-
-std::string ToString(ReadingKind kind) {
-  return kind == ReadingKind::kFiltered ? "filtered" : "raw";
 }
 
 std::optional<std::string> Validate(const NoiseOptions& o) {
@@ -305,321 +266,6 @@ double ReadingNoise::Next() {
   double y = 0.0;
   for (int k = 0; k < kFilterDraws; ++k) y = kFilterGain * Raw() + (1.0 - kFilterGain) * y;
   return y;
-}
-
-SampleStats Summarize(std::span<const double> x, double reference) {
-  SampleStats s;
-  s.n = static_cast<int>(x.size());
-  s.reference = reference;
-  if (x.empty()) return s;
-  const double n = static_cast<double>(x.size());
-  double sum = 0.0;
-  for (double v : x) sum += v;
-  s.mean = sum / n;
-  s.bias = s.mean - reference;
-  double m2 = 0.0, m4 = 0.0, mse = 0.0;
-  for (double v : x) {
-    const double d = v - s.mean;
-    m2 += d * d;
-    m4 += d * d * d * d;
-    mse += (v - reference) * (v - reference);
-  }
-  mse /= n;
-  s.rmse = std::sqrt(mse);
-  if (x.size() < 2) return s;
-  const double var = m2 / (n - 1.0);
-  s.sd = std::sqrt(var);
-  s.bias_mcse = s.sd / std::sqrt(n);
-  m4 /= n;
-  if (s.sd > 0.0) {
-    const double var_s2 = std::max(0.0, (m4 - var * var * (n - 3.0) / (n - 1.0)) / n);
-    s.sd_mcse = std::sqrt(var_s2) / (2.0 * s.sd);
-  } else {
-    s.sd_mcse = 0.0;
-  }
-  double ss = 0.0;
-  for (double v : x) {
-    const double e = (v - reference) * (v - reference) - mse;
-    ss += e * e;
-  }
-  const double mse_mcse = std::sqrt(ss / (n * (n - 1.0)));
-  s.rmse_mcse = s.rmse > 0.0 ? mse_mcse / (2.0 * s.rmse) : 0.0;
-  return s;
-}
-
-Proportion MakeProportion(int hits, int n) {
-  Proportion p;
-  p.n = n;
-  p.hits = hits;
-  if (n > 0) {
-    p.p = static_cast<double>(hits) / n;
-    p.mcse = std::sqrt(p.p * (1.0 - p.p) / n);
-  }
-  return p;
-}
-
-std::optional<std::string> Validate(const MonteCarloOptions& o) {
-  if (auto e = Validate(o.wastewater)) return e;
-  if (auto e = Validate(o.operating_point)) return e;
-  if (auto e = Validate(o.noise)) return e;
-  if (o.configs.empty()) return std::string("no estimator configurations to study");
-  for (const StudyConfig& c : o.configs) {
-    double sum = 0.0;
-    for (double w : c.weights) {
-      if (!(w >= 0.0) || !Finite(w)) return "weight " + Num(w) + " must be finite and >= 0";
-      sum += w;
-    }
-    if (!(sum > 0.0)) return std::string("at least one weight of a set must be > 0");
-  }
-  if (o.replicates < 2) return "replicates " + std::to_string(o.replicates) + " must be >= 2";
-  if (o.fit_sd_override && (!(*o.fit_sd_override > 0.0) || !Finite(*o.fit_sd_override))) {
-    return "fit sd " + Num(*o.fit_sd_override) + " pH must be > 0";
-  }
-  if (!o.fit_sd_override && !(ReadingSd(o.noise) > 0.0)) {
-    return std::string("with no noise (meter sd 0) give the fit's sd explicitly");
-  }
-  return std::nullopt;
-}
-
-MonteCarloResult RunMonteCarlo(const MonteCarloOptions& o,
-                               const std::function<void(const ReplicateFit&)>& observer) {
-  if (auto e = Validate(o)) throw std::invalid_argument(*e);
-  MonteCarloResult res;
-  res.truth = TrueReadings(o.wastewater, o.operating_point);
-  res.reading_sd = ReadingSd(o.noise);
-  res.fit_sd = o.fit_sd_override.value_or(res.reading_sd);
-  StudyFitOptions fo = o.fit;
-  fo.ph_sd = res.fit_sd;
-  res.true_bf_for_setpoint =
-      BaseFlowForPh(o.wastewater, o.operating_point, fo.setpoint_ph).value_or(kStudyNaN);
-
-  const std::size_t nc = o.configs.size();
-  struct Acc {
-    std::array<std::vector<double>, 3> values;
-    std::array<int, 3> hits_rep{}, n_rep{}, hits_delta{}, n_delta{};
-    std::array<double, 3> var_rep{}, var_delta{};
-    int joint_rep_hits = 0, joint_rep_n = 0, joint_delta_hits = 0, joint_delta_n = 0;
-  };
-  std::vector<Acc> acc(nc);
-  res.configs.resize(nc);
-  for (std::size_t c = 0; c < nc; ++c) {
-    res.configs[c].config = o.configs[c];
-    res.configs[c].reference = FitForStudy(res.truth, o.configs[c], fo, o.initial_acid);
-    for (auto& v : acc[c].values) v.reserve(static_cast<std::size_t>(o.replicates));
-  }
-
-  // Is `f`'s interval for quantity q hit, and the joint ellipse in (Af, dGf)?
-  const auto covered = [](const Eigen::Vector3d& est,
-                          const Eigen::Vector3d& ref,
-                          const Eigen::Matrix3d& cov,
-                          double q,
-                          int i) { return std::abs(est(i) - ref(i)) <= q * std::sqrt(cov(i, i)); };
-  const auto in_ellipse = [](const Eigen::Vector3d& est,
-                             const Eigen::Vector3d& ref,
-                             const Eigen::Matrix3d& cov,
-                             double threshold) {
-    const Eigen::Vector2d d = (est - ref).head<2>();
-    const Eigen::Matrix2d c = cov.topLeftCorner<2, 2>();
-    const double det = c.determinant();
-    if (!(det > 0.0)) return false;
-    return d.dot(c.inverse() * d) <= threshold;
-  };
-
-  for (int k = 0; k < o.replicates; ++k) {
-    model::Pcg64Random rng(o.seed, static_cast<std::uint64_t>(k));
-    ReadingNoise noise(o.noise, rng);
-    EstimationData d = res.truth;
-    for (double& ph : d.ph) ph += noise.Next();
-    for (std::size_t c = 0; c < nc; ++c) {
-      ConfigStudy& cs = res.configs[c];
-      Acc& a = acc[c];
-      const FictitiousAcid start = cs.reference.usable ? cs.reference.acid : o.initial_acid;
-      const StudyFit f = FitForStudy(d, o.configs[c], fo, start);
-      ++cs.fits;
-      switch (f.status) {
-        case EstimationStatus::kConverged:
-          ++cs.converged;
-          break;
-        case EstimationStatus::kOnBound:
-          ++cs.on_bound;
-          break;
-        case EstimationStatus::kRankDeficient:
-          ++cs.rank_deficient;
-          break;
-        case EstimationStatus::kFailed:
-          ++cs.failed;
-          break;
-      }
-      if (observer) observer(ReplicateFit{.replicate = k, .config = c, .ph = d.ph, .fit = f});
-      if (!f.usable) continue;
-      ++cs.used;
-      const Eigen::Vector3d est = Values(f);
-      const Eigen::Vector3d ref = Values(cs.reference);
-      for (int i = 0; i < 3; ++i) {
-        const auto q = static_cast<std::size_t>(i);
-        a.values[q].push_back(est(i));
-        if (f.has_reported) {
-          ++a.n_rep[q];
-          a.var_rep[q] += f.reported(i, i);
-          if (covered(est, ref, f.reported, f.reported_quantile, i)) ++a.hits_rep[q];
-        }
-        if (f.has_delta) {
-          ++a.n_delta[q];
-          a.var_delta[q] += f.delta(i, i);
-          if (covered(est, ref, f.delta, kZ95, i)) ++a.hits_delta[q];
-        }
-      }
-      if (f.has_reported) {
-        ++a.joint_rep_n;
-        const double thr = f.reported_quantile == kZ95 ? kChiSquare95TwoDof : kJoint95OneDof;
-        if (in_ellipse(est, ref, f.reported, thr)) ++a.joint_rep_hits;
-      }
-      if (f.has_delta) {
-        ++a.joint_delta_n;
-        if (in_ellipse(est, ref, f.delta, kChiSquare95TwoDof)) ++a.joint_delta_hits;
-      }
-    }
-  }
-
-  for (std::size_t c = 0; c < nc; ++c) {
-    ConfigStudy& cs = res.configs[c];
-    const Acc& a = acc[c];
-    const Eigen::Vector3d ref = Values(cs.reference);
-    QuantityStudy* q[3] = {&cs.af, &cs.dgf, &cs.bf_sp};
-    for (std::size_t i = 0; i < 3; ++i) {
-      q[i]->stats = Summarize(a.values[i], ref(static_cast<Eigen::Index>(i)));
-      q[i]->coverage_reported = MakeProportion(a.hits_rep[i], a.n_rep[i]);
-      q[i]->coverage_delta = MakeProportion(a.hits_delta[i], a.n_delta[i]);
-      if (a.n_rep[i] > 0) q[i]->rms_se_reported = std::sqrt(a.var_rep[i] / a.n_rep[i]);
-      if (a.n_delta[i] > 0) q[i]->rms_se_delta = std::sqrt(a.var_delta[i] / a.n_delta[i]);
-    }
-    cs.joint_reported = MakeProportion(a.joint_rep_hits, a.joint_rep_n);
-    cs.joint_delta = MakeProportion(a.joint_delta_hits, a.joint_delta_n);
-  }
-  return res;
-}
-
-EstimationData NoiseFreeReadings(const std::array<double, kNumPoints>& true_ph,
-                                 double wastewater_flow_lpm,
-                                 double base_flow_lpm,
-                                 double split,
-                                 double base_concentration,
-                                 double influent_temperature_k,
-                                 double effluent_temperature_k) {
-  EstimationData d;
-  const double af = wastewater_flow_lpm;
-  const double bf1 = split * base_flow_lpm;
-  d.ph = true_ph;
-  d.base = {0.0,
-            base_concentration * bf1 / (af + bf1),
-            base_concentration * base_flow_lpm / (af + base_flow_lpm)};
-  d.influent_temperature_k = influent_temperature_k;
-  d.effluent_temperature_k = effluent_temperature_k;
-  d.wastewater_flow_lpm = af;
-  d.base_flow_lpm = base_flow_lpm;
-  d.split = split;
-  return d;
-}
-
-ReplayFit FitReplayInstant(const ReplayInstant& instant,
-                           const StudyConfig& config,
-                           const StudyFitOptions& options) {
-  return ReplayFit{
-      .controller = FitForStudy(instant.controller, config, options, instant.previous),
-      .true_ph = FitForStudy(instant.true_ph, config, options, instant.previous),
-      .true_flows = FitForStudy(instant.true_flows, config, options, instant.previous),
-      .noise_free = FitForStudy(instant.noise_free, config, options, instant.previous)};
-}
-
-double OutOfStep(const ReplayInstant& instant) {
-  double m = 0.0;
-  for (std::size_t j = 0; j < kNumPoints; ++j) {
-    m = std::max(m, std::abs(instant.controller.ph[j] - instant.true_ph.ph[j]));
-  }
-  return m;
-}
-
-std::vector<ReplaySummary> SummarizeReplay(const std::vector<StudyConfig>& configs,
-                                           const std::vector<ReplayInstant>& instants,
-                                           const std::vector<std::vector<ReplayFit>>& fits,
-                                           double out_of_step_ph) {
-  if (instants.size() != fits.size()) {
-    throw std::invalid_argument("SummarizeReplay: one row of fits per instant");
-  }
-  std::vector<ReplaySummary> out;
-  for (std::size_t c = 0; c < configs.size(); ++c) {
-    ReplaySummary s;
-    s.config = configs[c];
-    double sa = 0.0, sd = 0.0, sb = 0.0, sbt = 0.0, sbi = 0.0, sbo = 0.0;
-    double ma = 0.0, md = 0.0, mb = 0.0;
-    int hits_af = 0, hits_dgf = 0, n_cov = 0, n_true = 0, n_flows = 0;
-    double sbf = 0.0;
-    for (std::size_t i = 0; i < fits.size(); ++i) {
-      const ReplayFit& f = fits[i].at(c);
-      ++s.instants;
-      if (!f.noise_free.usable) {
-        ++s.noise_free_unusable;
-        continue;
-      }
-      if (!f.controller.usable) {
-        ++s.controller_unusable;
-        continue;
-      }
-      ++s.both_usable;
-      const double da = std::log(f.controller.acid.af / f.noise_free.acid.af);
-      const double dd = f.controller.acid.dgf - f.noise_free.acid.dgf;
-      const double db = f.controller.bf_sp_lpm - f.noise_free.bf_sp_lpm;
-      sa += da * da;
-      sd += dd * dd;
-      sb += db * db;
-      ma = std::max(ma, std::abs(da));
-      md = std::max(md, std::abs(dd));
-      mb = std::max(mb, std::abs(db));
-      if (f.true_ph.usable) {
-        const double dt = f.true_ph.bf_sp_lpm - f.noise_free.bf_sp_lpm;
-        sbt += dt * dt;
-        ++n_true;
-      }
-      if (f.true_flows.usable) {
-        const double df = f.true_flows.bf_sp_lpm - f.noise_free.bf_sp_lpm;
-        sbf += df * df;
-        ++n_flows;
-      }
-      if (OutOfStep(instants[i]) <= out_of_step_ph) {
-        ++s.in_step;
-        sbi += db * db;
-      } else {
-        ++s.out_of_step;
-        sbo += db * db;
-      }
-      if (f.controller.has_reported) {
-        ++n_cov;
-        const double q = f.controller.reported_quantile;
-        if (std::abs(f.controller.acid.af - f.noise_free.acid.af) <=
-            q * std::sqrt(f.controller.reported(0, 0))) {
-          ++hits_af;
-        }
-        if (std::abs(dd) <= q * std::sqrt(f.controller.reported(1, 1))) ++hits_dgf;
-      }
-    }
-    if (s.both_usable > 0) {
-      const double n = s.both_usable;
-      s.rms_dlog_af = std::sqrt(sa / n);
-      s.rms_ddgf = std::sqrt(sd / n);
-      s.rms_dbf = std::sqrt(sb / n);
-      s.max_dlog_af = ma;
-      s.max_ddgf = md;
-      s.max_dbf = mb;
-    }
-    if (n_true > 0) s.rms_dbf_true_ph = std::sqrt(sbt / n_true);
-    if (n_flows > 0) s.rms_dbf_true_flows = std::sqrt(sbf / n_flows);
-    if (s.in_step > 0) s.rms_dbf_in_step = std::sqrt(sbi / s.in_step);
-    if (s.out_of_step > 0) s.rms_dbf_out_of_step = std::sqrt(sbo / s.out_of_step);
-    s.covered_af = MakeProportion(hits_af, n_cov);
-    s.covered_dgf = MakeProportion(hits_dgf, n_cov);
-    out.push_back(s);
-  }
-  return out;
 }
 
 }  // namespace pmbc::estimation

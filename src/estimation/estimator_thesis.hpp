@@ -3,10 +3,15 @@
 #pragma once
 
 #include <array>
+#include <string_view>
 
 #include "estimation/fictitious_acid.hpp"
 
 namespace pmbc::estimation {
+
+//! The thesis estimator's name wherever an estimator is chosen: `pmbc run` and `pmbc estimate`
+//! --estimator (control::kEstimatorNames) and the estimator study's forms (kStudyFormNames).
+inline constexpr std::string_view kThesisEstimatorName = "thesis";
 
 //! The three data points and the flows AdaptPar reads (all filtered measurements).
 struct ThesisEstimatorData {
@@ -29,10 +34,10 @@ struct ThesisEstimatorOptions {
 
 //! What AdaptPar returned.
 struct ThesisEstimatorResult {
-  FictitiousAcid acid;        //!< the new (Af, dGf)
-  int iterations = 0;         //!< Newton iterations on Af [-]
-  bool converged = false;     //!< |dAf| < tolerance within max_iterations
-  bool exgrt_clamped = false; //!< exp(dGf/RT) < 1 was raised to 1 (dGf = 0)
+  FictitiousAcid acid;         //!< the new (Af, dGf)
+  int iterations = 0;          //!< Newton iterations on Af [-]
+  bool converged = false;      //!< |dAf| < tolerance within max_iterations
+  bool exgrt_clamped = false;  //!< exp(dGf/RT) < 1 was raised to 1 (dGf = 0)
 };
 
 //! AdaptPar as the listing does it: one temperature T = (T_in + T_out)/2; with

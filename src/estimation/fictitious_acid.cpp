@@ -47,7 +47,8 @@ std::array<double, kNumPoints> DilutedAf(double af,
                                          double base_flow_lpm,
                                          double split) {
   // AFICT(1)=afic; AFICT(2)=(afic*eafcf)/(eafcf+split*ebfcf); AFICT(3)=(afic*eafcf)/(eafcf+ebfcf)
-  return {af, (af * wastewater_flow_lpm) / (wastewater_flow_lpm + split * base_flow_lpm),
+  return {af,
+          (af * wastewater_flow_lpm) / (wastewater_flow_lpm + split * base_flow_lpm),
           (af * wastewater_flow_lpm) / (wastewater_flow_lpm + base_flow_lpm)};
 }
 

@@ -4,6 +4,8 @@
 
 #include <array>
 
+#include "common/name_table.hpp"
+
 namespace pmbc::estimation {
 
 //! The three measurement points: influent (before mixer 1), midpoint, effluent.
@@ -12,9 +14,12 @@ inline constexpr int kNumPoints = 3;
 
 //! The fictitious acid's parameters.
 struct FictitiousAcid {
-  double af = 5.55e-2;    //!< concentration Af in the wastewater [mol/L] (PMBC.BAS afic)
-  double dgf = 4.75e3;    //!< Gibbs energy of dissociation dGf [cal/mol] (PMBC.BAS gfic)
+  double af = 5.55e-2;  //!< concentration Af in the wastewater [mol/L] (PMBC.BAS afic)
+  double dgf = 4.75e3;  //!< Gibbs energy of dissociation dGf [cal/mol] (PMBC.BAS gfic)
 };
+
+//! The controller's model at t = 0: the defaults above. [PMBC.BAS: afic=5.55D-2, gfic=4.75D3]
+inline constexpr FictitiousAcid kInitialAcid{};
 
 //! Ka_f [mol/L] that makes the fictitious acid Af [mol/L] reach pH `ph` with base e
 //! [mol/L] at T [K]. With h = 10^-pH, C = h - Kw/h: [W89 Eq. 3.4.11]
@@ -32,12 +37,15 @@ enum class SsinvDenominator {
   //! DEVIATION [SPEC 2.1], option only: the correct -Kw(T) 10^p.
   kCorrect,
 };
+//! The names of the scenario key controller.ssinv_denominator and of --ssinv-denominator.
+inline constexpr NameTable<SsinvDenominator> kSsinvDenominatorNames{
+    {{SsinvDenominator::kListing, "listing"}, {SsinvDenominator::kCorrect, "correct"}}};
 
 //! Inputs of SteadyStateBaseFlow besides the target pH.
 struct SsinvInputs {
-  double wastewater_flow_lpm = 2.0;        //!< AF [L/min] (filtered measurement)
-  double temperature_k = 298.0;            //!< effluent temperature [K]
-  double base_concentration = 0.1;         //!< bc, the titrant [mol/L]
+  double wastewater_flow_lpm = 2.0;  //!< AF [L/min] (filtered measurement)
+  double temperature_k = 298.0;      //!< effluent temperature [K]
+  double base_concentration = 0.1;   //!< bc, the titrant [mol/L]
   SsinvDenominator denominator = SsinvDenominator::kListing;
 };
 

@@ -81,7 +81,7 @@ struct IdentifiabilityOptions {
   std::vector<double> mid_ph;  //!< midpoint pH positions [-]
   std::vector<double> out_ph;  //!< effluent pH positions [-]
   std::vector<std::array<double, kNumPoints>> weight_sets = {{0.333333, 0.333333, 0.333333}};
-  double ph_sd = 0.0785584;         //!< the readings' sd [pH]
+  double ph_sd = kFilteredPhSd;     //!< the readings' sd [pH]
   double setpoint_ph = 7.0;         //!< for the base set point's SE [pH]
   double base_concentration = 0.1;  //!< the controller's bc in SSINV [mol/L]
   ProfileOptions profile;

@@ -13,10 +13,10 @@
 // 10^x[1] overflows in a trial step; it never throws.
 #pragma once
 
+#include <ceres/jet.h>
+
 #include <cmath>
 #include <exception>
-
-#include <ceres/jet.h>
 
 #include "model/composition.hpp"
 #include "model/equilibrium.hpp"

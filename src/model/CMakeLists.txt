@@ -1,4 +1,4 @@
-add_library(pmbc_model
+pmbc_add_library(model
   eigen_linear_solver.cpp
   equilibrium.cpp
   equilibrium_thesis.cpp
@@ -19,6 +19,5 @@ add_library(pmbc_model
   water.cpp
   work_precision.cpp
 )
-target_include_directories(pmbc_model PUBLIC ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(pmbc_model PUBLIC Eigen3::Eigen SUNDIALS::ida SUNDIALS::nvecserial
+target_link_libraries(pmbc_model PUBLIC pmbc_common Eigen3::Eigen SUNDIALS::ida SUNDIALS::nvecserial
                                          SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense)

@@ -18,13 +18,13 @@ struct ArDrift {
 
 //! Coefficients of the six drifts. [W89 App. D; PMBC.BAS main program]
 struct DisturbanceOptions {
-  double b3 = 0.997;                //!< AR coefficient [-]
-  double b2_weak_acid = 0.00004;    //!< [mol/L]
-  double b2_strong_acid = 0.000009; //!< [mol/L]
-  double b2_salt = 0.00002;         //!< [mol/L]
-  double b2_dg = 10.0;              //!< [cal/mol]
-  double b2_flow = 0.00025;         //!< [L/min]
-  double b2_temperature = 0.5;      //!< [K]
+  double b3 = 0.997;                 //!< AR coefficient [-]
+  double b2_weak_acid = 0.00004;     //!< [mol/L]
+  double b2_strong_acid = 0.000009;  //!< [mol/L]
+  double b2_salt = 0.00002;          //!< [mol/L]
+  double b2_dg = 10.0;               //!< [cal/mol]
+  double b2_flow = 0.00025;          //!< [L/min]
+  double b2_temperature = 0.5;       //!< [K]
 };
 
 //! The six drifts in the listing's order of draws: weak acid, strong acid, salt, dG,

@@ -16,8 +16,7 @@ namespace {
 void RequireNonNegative(double value, const char* name) {
   if (!(value >= 0.0) || !std::isfinite(value)) {
     std::ostringstream os;
-    os << "SolveSpeciation: " << name << " = " << value
-       << " must be a finite, non-negative number";
+    os << "SolveSpeciation: " << name << " = " << value << " must be a finite, non-negative number";
     throw std::invalid_argument(os.str());
   }
 }
@@ -103,9 +102,9 @@ SpeciationResult SolveSpeciationK(const Composition& c,
     // noise, so iterating on would only let p drift (unbuffered mixtures near pH 7 did so
     // until max_iterations). The error bound of F counts each term once:
     //   |h + eps| + |alpha + Kw/h| + (Ka beta + h gamma) / (Ka + h).
-    const double f_noise = 4.0 * kMachineEpsilon *
-                           (h + c.base + c.strong_acid + kw / h +
-                            (ka * c.weak_acid + h * c.salt) / (ka + h));
+    const double f_noise =
+        4.0 * kMachineEpsilon *
+        (h + c.base + c.strong_acid + kw / h + (ka * c.weak_acid + h * c.salt) / (ka + h));
     // A converged Newton step is applied before stopping, even when rounding puts p + step
     // on the bracket's end (p already equals that end after the update above): the
     // bracket is then only clamped, never used to replace the step by a bisection.
@@ -116,7 +115,8 @@ SpeciationResult SolveSpeciationK(const Composition& c,
       break;
     }
     double p_next = p + newton_step;
-    if (!newton_usable || !(p_next > p_lo && p_next < p_hi)) p_next = 0.5 * (p_lo + p_hi);  // bisect
+    if (!newton_usable || !(p_next > p_lo && p_next < p_hi))
+      p_next = 0.5 * (p_lo + p_hi);  // bisect
     p = p_next;
     if (p_hi - p_lo <= 4.0 * kMachineEpsilon * std::max(1.0, std::abs(p))) {
       result.status = SpeciationStatus::kConverged;
@@ -151,8 +151,10 @@ SpeciationResult SolveSpeciation(const Composition& c,
   if (!(temperature_k > 0.0) || !std::isfinite(temperature_k)) {
     throw std::invalid_argument("SolveSpeciation: temperature [K] must be finite and positive");
   }
-  return SolveSpeciationK(c, DissociationConstant(dg_cal_per_mol, temperature_k),
-                          WaterIonProduct(temperature_k), options);
+  return SolveSpeciationK(c,
+                          DissociationConstant(dg_cal_per_mol, temperature_k),
+                          WaterIonProduct(temperature_k),
+                          options);
 }
 
 }  // namespace pmbc::model

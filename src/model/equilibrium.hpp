@@ -40,11 +40,11 @@ struct SpeciationOptions {
 
 //! The equilibrium of one stream.
 struct SpeciationResult {
-  double ph = 0.0;          //!< pH = -log10 [H+] [-]
-  double hydrogen = 0.0;    //!< [H+] [mol/L]
-  double x = 0.0;           //!< weak acid dissociated [mol/L]
-  double delta = 0.0;       //!< water dissociated [mol/L] (negative when base is in excess)
-  int iterations = 0;       //!< Newton or bisection iterations [-]
+  double ph = 0.0;        //!< pH = -log10 [H+] [-]
+  double hydrogen = 0.0;  //!< [H+] [mol/L]
+  double x = 0.0;         //!< weak acid dissociated [mol/L]
+  double delta = 0.0;     //!< water dissociated [mol/L] (negative when base is in excess)
+  int iterations = 0;     //!< Newton or bisection iterations [-]
   SpeciationStatus status = SpeciationStatus::kConverged;
 };
 

@@ -37,16 +37,21 @@ double ExactEngine::Solve(const Composition& c,
   try {
     r = SolveSpeciation(c, dg, temperature_k, options);
   } catch (const std::invalid_argument& e) {
-    Fail("SolveSpeciation", kFailSpeciationRefused,
-         std::string("at the ") + kPointName[point] + ": " + e.what(), state_, ph_so_far);
+    Fail("SolveSpeciation",
+         kFailSpeciationRefused,
+         std::string("at the ") + kPointName[point] + ": " + e.what(),
+         state_,
+         ph_so_far);
   }
   stats_.speciation_iterations += r.iterations;
   if (r.status != SpeciationStatus::kConverged) {
     ++stats_.not_converged;
-    Fail("SolveSpeciation", kFailSpeciationCap,
+    Fail("SolveSpeciation",
+         kFailSpeciationCap,
          std::string("the speciation at the ") + kPointName[point] + " did not converge in " +
              std::to_string(r.iterations) + " iterations",
-         state_, ph_so_far);
+         state_,
+         ph_so_far);
   }
   ph_guess_[point] = r.ph;
   return r.ph;
@@ -58,8 +63,8 @@ PointValues ExactEngine::Advance(const MixerInputs& in) {
   ++stats_.steps;
   const double g = in.influent.dg_cal_per_mol;
   PointValues out;
-  out.temperature_k = {in.influent.temperature_k, state_.mixers[0].temperature_k,
-                       state_.mixers[1].temperature_k};
+  out.temperature_k = {
+      in.influent.temperature_k, state_.mixers[0].temperature_k, state_.mixers[1].temperature_k};
   Composition influent = in.influent.composition;
   influent.base = 0.0;  // the influent carries no base (as DataGen's basek = 0)
   std::array<double, 4> ph = {kNaN, kNaN, kNaN, kNaN};

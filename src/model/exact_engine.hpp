@@ -18,7 +18,8 @@ namespace pmbc::model {
 class ExactEngine final : public PlantEngine {
  public:
   //! Throws std::invalid_argument on a non-positive volume or sample period.
-  explicit ExactEngine(const PlantParams& params, const PlantState& initial = ListingInitialState());
+  explicit ExactEngine(const PlantParams& params,
+                       const PlantState& initial = ListingInitialState());
 
   const PlantState& state() const override { return state_; }
   const EngineStats& stats() const override { return stats_; }
@@ -30,7 +31,10 @@ class ExactEngine final : public PlantEngine {
   //! pass's dG and each point's temperature, warm-started from the previous pass's pH.
   //! Fails when a state is not finite, or a speciation refuses its input or reaches its cap.
   PointValues Advance(const MixerInputs& in) override;
-  double Solve(const Composition& c, double dg, double temperature_k, std::size_t point,
+  double Solve(const Composition& c,
+               double dg,
+               double temperature_k,
+               std::size_t point,
                const std::array<double, 4>& ph_so_far);
 
   PlantParams params_;

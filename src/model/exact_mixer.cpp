@@ -1,13 +1,13 @@
 #include "model/exact_mixer.hpp"
 
 #include <algorithm>
-#include <utility>
 #include <array>
 #include <cmath>
 #include <initializer_list>
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "model/units.hpp"
 
@@ -75,15 +75,6 @@ double ScaledConvolution(const double* x, std::size_t n) {
   return (ScaledConvolution(x, n - 1) - ScaledConvolution(x + 1, n - 1)) / spread;
 }
 
-void RequireFlow(double flow_lpm, const char* name) {
-  if (!(flow_lpm >= 0.0) || !std::isfinite(flow_lpm)) {
-    std::ostringstream os;
-    os << "exact mixer: " << name << " = " << flow_lpm
-       << " L/min must be a finite, non-negative flow";
-    throw std::invalid_argument(os.str());
-  }
-}
-
 // Convolution of the rates given, with `zeros` extra rates 0 (one per time integration).
 double Conv(std::initializer_list<double> rates, int zeros, double t) {
   std::array<double, kMaxConvolutionRates> r{};
@@ -107,7 +98,9 @@ std::array<double, 3> Apply(const ExactCoefficients& k, const Quantity& q) {
 
 // The five quantities of the plant at `s` with the sources of `in`: weak acid, strong
 // acid, salt, base, temperature.
-std::array<Quantity, 5> Quantities(const PlantState& s, const MixerInputs& in, const PlantParams& p) {
+std::array<Quantity, 5> Quantities(const PlantState& s,
+                                   const MixerInputs& in,
+                                   const PlantParams& p) {
   const double af = in.influent.flow_lpm;
   const double bf1 = in.base_flow_1_lpm;
   const double bf2 = in.base_flow_2_lpm;
@@ -123,16 +116,19 @@ std::array<Quantity, 5> Quantities(const PlantState& s, const MixerInputs& in, c
            {m1.strong_acid, m2.strong_acid, b.strong_acid, af * cin.strong_acid * per_volume, 0.0},
            {m1.salt, m2.salt, b.salt, af * cin.salt * per_volume, 0.0},
            {m1.base, m2.base, b.base, bf1 * bc * per_volume, bf2 * bc * per_volume},
-           {s.mixers[0].temperature_k, s.mixers[1].temperature_k, s.blender.temperature_k,
-            (af * in.influent.temperature_k + bf1 * tb) * per_volume, bf2 * tb * per_volume}}};
+           {s.mixers[0].temperature_k,
+            s.mixers[1].temperature_k,
+            s.blender.temperature_k,
+            (af * in.influent.temperature_k + bf1 * tb) * per_volume,
+            bf2 * tb * per_volume}}};
 }
 
 void Store(PlantState& s, const std::array<std::array<double, 3>, 5>& v, bool blender) {
   std::array<MixerState*, 3> vessel = {&s.mixers[0], &s.mixers[1], &s.blender};
   const std::size_t n = blender ? 3 : 2;
   for (std::size_t i = 0; i < n; ++i) {
-    vessel[i]->composition = {.weak_acid = v[0][i], .strong_acid = v[1][i], .salt = v[2][i],
-                              .base = v[3][i]};
+    vessel[i]->composition = {
+        .weak_acid = v[0][i], .strong_acid = v[1][i], .salt = v[2][i], .base = v[3][i]};
     vessel[i]->temperature_k = v[4][i];
   }
 }
@@ -172,9 +168,7 @@ ExactCoefficients MakeExactCoefficients(const MixerInputs& in,
   const double af = in.influent.flow_lpm;
   const double bf1 = in.base_flow_1_lpm;
   const double bf2 = in.base_flow_2_lpm;
-  RequireFlow(af, "wastewater flow AF");
-  RequireFlow(bf1, "base flow BF1");
-  RequireFlow(bf2, "base flow BF2");
+  RequireFlows(in, "exact mixer");
   if (!(p.mixer_volume_l > 0.0) || !std::isfinite(p.mixer_volume_l)) {
     throw std::invalid_argument("exact mixer: the mixer volume must be > 0 L");
   }
@@ -215,7 +209,9 @@ void ExactMixerStep(PlantState& state, const MixerInputs& in, const PlantParams&
   Store(state, v, p.blender);
 }
 
-PlantState ExactIntervalIntegral(const PlantState& start, const MixerInputs& in, const PlantParams& p) {
+PlantState ExactIntervalIntegral(const PlantState& start,
+                                 const MixerInputs& in,
+                                 const PlantParams& p) {
   const ExactCoefficients k = MakeExactCoefficients(in, p, p.dt_s, ExactQuantity::kIntegral);
   const std::array<Quantity, 5> q = Quantities(start, in, p);
   std::array<std::array<double, 3>, 5> v{};

@@ -81,7 +81,9 @@ void ExactMixerStep(PlantState& state, const MixerInputs& in, const PlantParams&
 //! The time integral over one sample p.dt_s of each vessel's state, from `start` with the
 //! inputs `in` held constant [EX Eq. 3]: concentrations in [mol s/L], temperatures in
 //! [K s]. The blender's is zero without one.
-PlantState ExactIntervalIntegral(const PlantState& start, const MixerInputs& in, const PlantParams& p);
+PlantState ExactIntervalIntegral(const PlantState& start,
+                                 const MixerInputs& in,
+                                 const PlantParams& p);
 
 //! The steady state of constant inputs `in` (what the mass balance predicts): [EX Eq. 4]
 //!   c1 = (AF c_in + BF1 c_b) / (AF + BF1),  c2 = c3 = (AF c_in + BF c_b) / (AF + BF)

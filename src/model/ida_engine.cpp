@@ -33,7 +33,9 @@ Composition NonNegative(Composition c, long long& clamps) {
 
 }  // namespace
 
-IdaEngine::IdaEngine(const PlantParams& params, const PlantState& initial, const IdaOptions& options)
+IdaEngine::IdaEngine(const PlantParams& params,
+                     const PlantState& initial,
+                     const IdaOptions& options)
     : PlantEngine(params),
       params_(params),
       options_(options),
@@ -102,8 +104,8 @@ IdaEngine::IdaEngine(const PlantParams& params, const PlantState& initial, const
   saved_yp_.resize(dae_.size());
 }
 
-int IdaEngine::ResidualCallback(sunrealtype t, N_Vector y, N_Vector yp, N_Vector r,
-                                void* self) noexcept {
+int IdaEngine::ResidualCallback(
+    sunrealtype t, N_Vector y, N_Vector yp, N_Vector r, void* self) noexcept {
   try {
     auto* e = static_cast<IdaEngine*>(self);
     ++e->stats_.ida_residual_evals;
@@ -115,9 +117,16 @@ int IdaEngine::ResidualCallback(sunrealtype t, N_Vector y, N_Vector yp, N_Vector
   }
 }
 
-int IdaEngine::JacobianCallback(sunrealtype /*t*/, sunrealtype cj, N_Vector y, N_Vector /*yp*/,
-                                N_Vector /*r*/, SUNMatrix jac, void* self, N_Vector /*tmp1*/,
-                                N_Vector /*tmp2*/, N_Vector /*tmp3*/) noexcept {
+int IdaEngine::JacobianCallback(sunrealtype /*t*/,
+                                sunrealtype cj,
+                                N_Vector y,
+                                N_Vector /*yp*/,
+                                N_Vector /*r*/,
+                                SUNMatrix jac,
+                                void* self,
+                                N_Vector /*tmp1*/,
+                                N_Vector /*tmp2*/,
+                                N_Vector /*tmp3*/) noexcept {
   try {
     auto* e = static_cast<IdaEngine*>(self);
     ++e->stats_.ida_jacobian_evals;
@@ -129,8 +138,8 @@ int IdaEngine::JacobianCallback(sunrealtype /*t*/, sunrealtype cj, N_Vector y, N
   }
 }
 
-void IdaEngine::ErrorHandler(int error_code, const char* /*module*/, const char* function,
-                             char* msg, void* self) noexcept {
+void IdaEngine::ErrorHandler(
+    int error_code, const char* /*module*/, const char* function, char* msg, void* self) noexcept {
   if (error_code >= 0) return;  // warnings: the counters and the flags say enough
   try {
     auto* e = static_cast<IdaEngine*>(self);
@@ -148,11 +157,8 @@ void IdaEngine::Harvest() {
   if (IDAGetNumErrTestFails(mem, &v) == IDA_SUCCESS) stats_.ida_error_test_failures += v;
 }
 
-void IdaEngine::FailIda(const char* call,
-                        int flag,
-                        double t_local,
-                        const char* flag_name,
-                        std::string message) {
+void IdaEngine::FailIda(
+    const char* call, int flag, double t_local, const char* flag_name, std::string message) {
   const std::span<double> y = Span(y_.get());
   EngineFailureInfo info;
   info.engine = name();
@@ -176,18 +182,25 @@ double IdaEngine::SolvePoint(std::size_t point, double t_local) {
   const std::span<double> y = Span(y_.get());
   SpeciationOptions o;
   o.ph_guess = dae_.points() > 0 ? dae_.Ph(point, y) : ph_guess_[point];
-  const Composition c = NonNegative(dae_.PointComposition(point, y), stats_.ida_clamped_concentrations);
+  const Composition c =
+      NonNegative(dae_.PointComposition(point, y), stats_.ida_clamped_concentrations);
   SpeciationResult r;
   try {
     r = SolveSpeciation(c, dae_.dg_cal_per_mol(), dae_.PointTemperature(point, y), o);
   } catch (const std::invalid_argument& e) {
-    FailIda("SolveSpeciation", 0, t_local, kFailSpeciationRefused,
+    FailIda("SolveSpeciation",
+            0,
+            t_local,
+            kFailSpeciationRefused,
             std::string("at the ") + kPointName[point] + ": " + e.what());
   }
   stats_.speciation_iterations += r.iterations;
   if (r.status != SpeciationStatus::kConverged) {
     ++stats_.not_converged;
-    FailIda("SolveSpeciation", 0, t_local, kFailSpeciationCap,
+    FailIda("SolveSpeciation",
+            0,
+            t_local,
+            kFailSpeciationCap,
             std::string("the speciation at the ") + kPointName[point] + " did not converge in " +
                 std::to_string(r.iterations) + " iterations");
   }
@@ -287,8 +300,8 @@ PointValues IdaEngine::Advance(const MixerInputs& in) {
   state_ = s;
   ++stats_.steps;
   PointValues out;
-  out.temperature_k = {in.influent.temperature_k, state_.mixers[0].temperature_k,
-                       state_.mixers[1].temperature_k};
+  out.temperature_k = {
+      in.influent.temperature_k, state_.mixers[0].temperature_k, state_.mixers[1].temperature_k};
   const std::size_t points = params_.blender ? 4 : 3;
   std::array<double, 4> ph{kNaN, kNaN, kNaN, kNaN};
   for (std::size_t j = 0; j < points; ++j) {

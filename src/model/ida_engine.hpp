@@ -49,13 +49,20 @@ class IdaEngine final : public PlantEngine {
   //! its cap; the engine's y is then reset to the last completed sample.
   PointValues Advance(const MixerInputs& in) override;
 
-  static int ResidualCallback(sunrealtype t, N_Vector y, N_Vector yp, N_Vector r,
-                              void* self) noexcept;
-  static int JacobianCallback(sunrealtype t, sunrealtype cj, N_Vector y, N_Vector yp,
-                              N_Vector r, SUNMatrix jac, void* self, N_Vector tmp1,
-                              N_Vector tmp2, N_Vector tmp3) noexcept;
-  static void ErrorHandler(int error_code, const char* module, const char* function, char* msg,
-                           void* self) noexcept;
+  static int ResidualCallback(
+      sunrealtype t, N_Vector y, N_Vector yp, N_Vector r, void* self) noexcept;
+  static int JacobianCallback(sunrealtype t,
+                              sunrealtype cj,
+                              N_Vector y,
+                              N_Vector yp,
+                              N_Vector r,
+                              SUNMatrix jac,
+                              void* self,
+                              N_Vector tmp1,
+                              N_Vector tmp2,
+                              N_Vector tmp3) noexcept;
+  static void ErrorHandler(
+      int error_code, const char* module, const char* function, char* msg, void* self) noexcept;
 
   // The first sample's algebraic start: the option's guess or the scalar solve.
   void InitialiseAlgebraic();
@@ -68,8 +75,11 @@ class IdaEngine final : public PlantEngine {
   // Adds IDA's counters since the last IDAReInit to stats_.
   void Harvest();
   // The EngineFailure at t_local into the sample: IDA's flag, or flag 0 and `flag_name`.
-  [[noreturn]] void FailIda(const char* call, int flag, double t_local,
-                            const char* flag_name = nullptr, std::string message = {});
+  [[noreturn]] void FailIda(const char* call,
+                            int flag,
+                            double t_local,
+                            const char* flag_name = nullptr,
+                            std::string message = {});
   // The pH of `point` by the robust scalar solve at t_local into the sample [s].
   double SolvePoint(std::size_t point, double t_local);
 

@@ -7,6 +7,8 @@
 #include <optional>
 #include <string>
 
+#include "common/name_table.hpp"
+
 namespace pmbc::model {
 
 //! The algebraic unknowns of each measured point. [docs/engines.md, IDA Eqs 2-4]
@@ -20,12 +22,18 @@ enum class IdaFormulation {
   //! Newton may reach [H+] = alpha + x + delta <= 0 (the residual then reports +1) [IDA Eq. 4].
   kXDelta,
 };
+inline constexpr NameTable<IdaFormulation> kIdaFormulationNames{
+    {{IdaFormulation::kPhLogRatio, "ph-log-ratio"},
+     {IdaFormulation::kPhChargeBalance, "ph-charge-balance"},
+     {IdaFormulation::kXDelta, "x-delta"}}};
 
 //! Where the equilibrium is solved.
 enum class IdaAlgebra {
   kInDae,       //!< the pH of each point is an algebraic component of the DAE (the engine)
   kAfterwards,  //!< ablation: IDA integrates the balances only (an ODE); SolveSpeciation afterwards
 };
+inline constexpr NameTable<IdaAlgebra> kIdaAlgebraNames{
+    {{IdaAlgebra::kInDae, "dae"}, {IdaAlgebra::kAfterwards, "afterwards"}}};
 
 //! How every restart (each sample: the inputs and dG jump) is made consistent.
 enum class IdaRestart {
@@ -40,6 +48,10 @@ enum class IdaRestart {
   //! (the fastest, and bracketed: it cannot miss the root).
   kScalar,
 };
+inline constexpr NameTable<IdaRestart> kIdaRestartNames{
+    {{IdaRestart::kScalar, "scalar"},
+     {IdaRestart::kCalcIcSlope, "calc-ic-slope"},
+     {IdaRestart::kCalcIc, "calc-ic"}}};
 
 //! The first step IDA tries after a restart.
 enum class IdaInitialStep {
@@ -49,20 +61,28 @@ enum class IdaInitialStep {
   //! within the tolerances: h0 = initial_step_safety sqrt(2 / ||y''||) [IDA Eq. 7]. The default.
   kCurvature,
 };
+inline constexpr NameTable<IdaInitialStep> kIdaInitialStepNames{
+    {{IdaInitialStep::kCurvature, "curvature"},
+     {IdaInitialStep::kLast, "last"},
+     {IdaInitialStep::kIda, "ida"}}};
 
 //! The dense direct solver of IDA's Newton iteration matrix.
 enum class IdaLinearSolver {
-  kEigen,  //!< Eigen's partial-pivot LU (eigen_linear_solver.hpp), built with pmbc's flags; the default
+  kEigen,  //!< Eigen's partial-pivot LU (eigen_linear_solver.hpp), built with pmbc's flags; the
+           //!< default
   kSundialsDense,  //!< SUNDIALS's SUNLinSol_Dense (as the platform's library was built)
 };
+inline constexpr NameTable<IdaLinearSolver> kIdaLinearSolverNames{
+    {{IdaLinearSolver::kEigen, "eigen"}, {IdaLinearSolver::kSundialsDense, "dense"}}};
 
 //! Settings of the ida engine. Tolerances: IDA's weights are 1 / (rtol |y_i| + atol_i).
 struct IdaOptions {
-  double rtol = 1e-7;                 //!< relative tolerance of every component [-]
-  double atol_concentration = 1e-12;  //!< absolute tolerance of the invariants (and x, delta) [mol/L]
-  double atol_temperature = 1e-6;     //!< absolute tolerance of the temperatures [K]
-  double atol_ph = 1e-8;              //!< absolute tolerance of the pH components [pH]
-  int max_order = 5;                  //!< BDF order cap, 1..5 (IDASetMaxOrd) [-]
+  double rtol = 1e-7;  //!< relative tolerance of every component [-]
+  double atol_concentration =
+      1e-12;                       //!< absolute tolerance of the invariants (and x, delta) [mol/L]
+  double atol_temperature = 1e-6;  //!< absolute tolerance of the temperatures [K]
+  double atol_ph = 1e-8;           //!< absolute tolerance of the pH components [pH]
+  int max_order = 5;               //!< BDF order cap, 1..5 (IDASetMaxOrd) [-]
   //! Step cap (IDASetMaxStep) [s]; infinity: none but the sample (the stop time bounds it).
   double max_step_s = std::numeric_limits<double>::infinity();
   //! Steps per sample before IDA_TOO_MUCH_WORK (IDASetMaxNumSteps) [-]. IDA's default, 500,
@@ -97,20 +117,29 @@ struct IdaOptions {
 //! nullopt when `o` is valid, else what is wrong (with the value and its unit).
 std::optional<std::string> Validate(const IdaOptions& o);
 
-//! "ph-log-ratio", "ph-charge-balance", "x-delta"; throws std::invalid_argument naming them.
-IdaFormulation ParseIdaFormulation(const std::string& name);
-std::string ToString(IdaFormulation f);
-//! "dae", "afterwards"
-IdaAlgebra ParseIdaAlgebra(const std::string& name);
-std::string ToString(IdaAlgebra a);
-//! "calc-ic", "calc-ic-slope", "scalar"
-IdaRestart ParseIdaRestart(const std::string& name);
-std::string ToString(IdaRestart r);
-//! "eigen", "dense"
-IdaLinearSolver ParseIdaLinearSolver(const std::string& name);
-std::string ToString(IdaLinearSolver s);
-//! "last", "ida", "curvature"
-IdaInitialStep ParseIdaInitialStep(const std::string& name);
-std::string ToString(IdaInitialStep s);
+//! Parsers and names of the choices above (the tables'); a parser throws
+//! std::invalid_argument naming the choices.
+inline IdaFormulation ParseIdaFormulation(const std::string& name) {
+  return kIdaFormulationNames.Parse(name, "IDA formulation");
+}
+inline std::string ToString(IdaFormulation f) { return std::string(kIdaFormulationNames.Name(f)); }
+inline IdaAlgebra ParseIdaAlgebra(const std::string& name) {
+  return kIdaAlgebraNames.Parse(name, "IDA algebra");
+}
+inline std::string ToString(IdaAlgebra a) { return std::string(kIdaAlgebraNames.Name(a)); }
+inline IdaRestart ParseIdaRestart(const std::string& name) {
+  return kIdaRestartNames.Parse(name, "IDA restart");
+}
+inline std::string ToString(IdaRestart r) { return std::string(kIdaRestartNames.Name(r)); }
+inline IdaLinearSolver ParseIdaLinearSolver(const std::string& name) {
+  return kIdaLinearSolverNames.Parse(name, "IDA linear solver");
+}
+inline std::string ToString(IdaLinearSolver s) {
+  return std::string(kIdaLinearSolverNames.Name(s));
+}
+inline IdaInitialStep ParseIdaInitialStep(const std::string& name) {
+  return kIdaInitialStepNames.Parse(name, "IDA initial step");
+}
+inline std::string ToString(IdaInitialStep s) { return std::string(kIdaInitialStepNames.Name(s)); }
 
 }  // namespace pmbc::model

@@ -1,7 +1,5 @@
 #include "model/influent.hpp"
 
-#include <stdexcept>
-
 namespace pmbc::model {
 
 InfluentLevel NominalLevel(const InfluentSchedule& s, double time_s) {
@@ -31,33 +29,17 @@ InfluentLevel NominalLevel(const InfluentSchedule& s, double time_s) {
 InfluentSchedule RegulatorySchedule() {
   InfluentSchedule s;
   s.profile = InfluentProfile::kConstant;
-  s.levels[0] = {0.05, 0.0055, 0.005, 5000.0};
+  s.levels[0] = kBaseCaseLevel;
   return s;
 }
 
 InfluentSchedule StepSchedule() {
   InfluentSchedule s;
   s.profile = InfluentProfile::kStep;
-  s.levels = {InfluentLevel{0.05, 0.0055, 0.005, 5.0e3}, InfluentLevel{0.03, 0.01, 0.00005, 7.0e3},
+  s.levels = {kBaseCaseLevel,
+              InfluentLevel{0.03, 0.01, 0.00005, 7.0e3},
               InfluentLevel{0.06, 0.004, 0.002, 6.0e3}};
   return s;
-}
-
-RampReading ParseRampReading(const std::string& name) {
-  if (name == "table") return RampReading::kTable;
-  if (name == "text") return RampReading::kText;
-  if (name == "table-ocr") return RampReading::kTableOcr;
-  throw std::invalid_argument("unknown ramp reading '" + name +
-                              "'; choose table, text or table-ocr");
-}
-
-std::string ToString(RampReading reading) {
-  switch (reading) {
-    case RampReading::kTable: return "table";
-    case RampReading::kText: return "text";
-    case RampReading::kTableOcr: return "table-ocr";
-  }
-  return "table";
 }
 
 InfluentSchedule RampSchedule(RampReading reading) {
@@ -70,8 +52,10 @@ InfluentSchedule RampSchedule(RampReading reading) {
       s.levels[1] = {0.041, 0.01, 0.0005, 7000.0};
       break;
     case RampReading::kText:
-      s.levels[1] = {start.weak_acid * (1.0 - 0.225), start.strong_acid * (1.0 + 0.82),
-                     start.salt * (1.0 - 0.965), start.dg_cal_per_mol * (1.0 + 0.40)};
+      s.levels[1] = {start.weak_acid * (1.0 - 0.225),
+                     start.strong_acid * (1.0 + 0.82),
+                     start.salt * (1.0 - 0.965),
+                     start.dg_cal_per_mol * (1.0 + 0.40)};
       break;
     case RampReading::kTableOcr:
       s.levels[1] = {0.01, 0.01, 0.0005, 7000.0};

@@ -5,18 +5,34 @@
 #include <array>
 #include <string>
 
+#include "common/name_table.hpp"
 #include "model/composition.hpp"
 #include "model/disturbances.hpp"
 
 namespace pmbc::model {
 
-//! The influent's nominal (drift-free) values at one time.
+//! The thesis's base wastewater [mol/L]: the regulatory scenario and the step scenario's
+//! first composition, as the code has it (Table 6.1 prints 0.5 for the weak acid).
+//! [W89 Table 6.1; SPEC 1.5; PMBC.BAS main program]
+inline constexpr Composition kBaseCaseComposition{
+    .weak_acid = 0.05, .strong_acid = 0.0055, .salt = 0.005, .base = 0.0};
+//! The base wastewater's weak-acid Gibbs energy of dissociation [cal/mol]. [W89 Table 6.1]
+inline constexpr double kBaseCaseDgCalPerMol = 5000.0;
+//! The base wastewater's flow AF [L/min]. [PMBC.BAS: afc=2.0D0; SPEC 1.5]
+inline constexpr double kBaseCaseFlowLpm = 2.0;
+//! The base wastewater's temperature [K]. [PMBC.BAS: tinc=298D0; SPEC 1.5]
+inline constexpr double kBaseCaseTemperatureK = 298.0;
+
+//! The influent's nominal (drift-free) values at one time; the defaults are the base case.
 struct InfluentLevel {
-  double weak_acid = 0.05;      //!< [mol/L]
-  double strong_acid = 0.0055;  //!< [mol/L]
-  double salt = 0.005;          //!< [mol/L]
-  double dg_cal_per_mol = 5000.0;  //!< [cal/mol]
+  double weak_acid = kBaseCaseComposition.weak_acid;      //!< [mol/L]
+  double strong_acid = kBaseCaseComposition.strong_acid;  //!< [mol/L]
+  double salt = kBaseCaseComposition.salt;                //!< [mol/L]
+  double dg_cal_per_mol = kBaseCaseDgCalPerMol;           //!< [cal/mol]
 };
+
+//! The base wastewater as an influent level. [W89 Table 6.1]
+inline constexpr InfluentLevel kBaseCaseLevel{};
 
 //! How the nominal composition moves.
 enum class InfluentProfile {
@@ -24,16 +40,20 @@ enum class InfluentProfile {
   kStep,      //!< levels[0] before step_times[0], levels[1] before step_times[1], then levels[2]
   kRamp,      //!< levels[0] before ramp_start, linear to levels[1] at ramp_end, then levels[1]
 };
+inline constexpr NameTable<InfluentProfile> kInfluentProfileNames{
+    {{InfluentProfile::kConstant, "constant"},
+     {InfluentProfile::kStep, "step"},
+     {InfluentProfile::kRamp, "ramp"}}};
 
 //! The nominal influent schedule; flow and temperature are constant before drift.
 struct InfluentSchedule {
   InfluentProfile profile = InfluentProfile::kConstant;
   std::array<InfluentLevel, 3> levels{};
   std::array<double, 2> step_times_s = {400.0, 1200.0};  //!< [s]
-  double ramp_start_s = 30.0;   //!< [s]
-  double ramp_end_s = 1500.0;   //!< [s]
-  double flow_lpm = 2.0;        //!< nominal wastewater flow AF [L/min]
-  double temperature_k = 298.0; //!< nominal influent temperature [K]
+  double ramp_start_s = 30.0;                            //!< [s]
+  double ramp_end_s = 1500.0;                            //!< [s]
+  double flow_lpm = kBaseCaseFlowLpm;                    //!< nominal wastewater flow AF [L/min]
+  double temperature_k = kBaseCaseTemperatureK;          //!< nominal influent temperature [K]
 };
 
 //! The nominal level at time t [s].
@@ -57,16 +77,24 @@ enum class RampReading {
   //! Table 6.3's OCR exactly: weak acid 0.053 -> 0.01.
   kTableOcr,
 };
+inline constexpr NameTable<RampReading> kRampReadingNames{{{RampReading::kTable, "table"},
+                                                           {RampReading::kText, "text"},
+                                                           {RampReading::kTableOcr, "table-ocr"}}};
 
-RampReading ParseRampReading(const std::string& name);  //!< "table", "text", "table-ocr"
-std::string ToString(RampReading reading);
+//! "table", "text" or "table-ocr"; throws std::invalid_argument naming the choices.
+inline RampReading ParseRampReading(const std::string& name) {
+  return kRampReadingNames.Parse(name, "ramp reading");
+}
+inline std::string ToString(RampReading reading) {
+  return std::string(kRampReadingNames.Name(reading));
+}
 
 //! Ramp upset (6.3) from 30 s to 1500 s with the chosen end values. [W89 Table 6.3]
 InfluentSchedule RampSchedule(RampReading reading = RampReading::kTable);
 
 //! The influent of one pass: nominal plus drift, concentrations (and the flow) clipped at zero.
 struct Influent {
-  Composition composition;   //!< base = 0 [mol/L]
+  Composition composition;      //!< base = 0 [mol/L]
   double dg_cal_per_mol = 0.0;  //!< g [cal/mol]
   double temperature_k = 0.0;   //!< tinc [K]
   double flow_lpm = 0.0;        //!< afc [L/min]

@@ -4,6 +4,7 @@
 
 #include <array>
 
+#include "common/name_table.hpp"
 #include "model/random.hpp"
 
 namespace pmbc::model {
@@ -18,26 +19,31 @@ enum class PhBiasScope {
   kControlLaw,  //!< only the unfiltered reading of the GMC law, the trigger and the IAE; the
                 //!< 0.6/0.4-filtered readings that AdaptPar fits stay unbiased (a reading of 6.5)
 };
+inline constexpr NameTable<PhBiasScope> kPhBiasScopeNames{
+    {{PhBiasScope::kReadings, "readings"}, {PhBiasScope::kControlLaw, "control-law"}}};
+
+//! The pH meters' noise sd [pH]. [SPEC 1.3; PMBC.BAS: sd=0.12D0]
+inline constexpr double kPhMeterSd = 0.12;
 
 //! Instrument settings. The code's lags are the default: a = 0.08 for pH (tau 2.5 s) and
 //! 0.0285 for flows (tau 7 s); the text says the opposite. [SPEC 1.3]
 struct InstrumentOptions {
-  double ph_lag = 0.08;          //!< lag coefficient of the pH probes per 0.2 s [-]
-  double flow_lag = 0.0285;      //!< lag coefficient of the flow meters per 0.2 s [-]
-  double ph_noise_sd = 0.12;     //!< [pH units]
-  double af_noise_sd = 0.0005;   //!< wastewater flow meter [L/min]
-  double bf_noise_sd = 0.00025;  //!< base flow meter [L/min]
+  double ph_lag = 0.08;             //!< lag coefficient of the pH probes per 0.2 s [-]
+  double flow_lag = 0.0285;         //!< lag coefficient of the flow meters per 0.2 s [-]
+  double ph_noise_sd = kPhMeterSd;  //!< [pH units]
+  double af_noise_sd = 0.0005;      //!< wastewater flow meter [L/min]
+  double bf_noise_sd = 0.00025;     //!< base flow meter [L/min]
   //! Calibration errors, added to the readings after the noise (section 6.5, Table 6.4).
-  std::array<double, 3> ph_bias = {0.0, 0.0, 0.0};  //!< influent, midpoint, effluent [pH]
-  double af_bias_lpm = 0.0;      //!< wastewater flow meter [L/min]
-  double bf_bias_lpm = 0.0;      //!< base flow meter [L/min]
+  std::array<double, 3> ph_bias = {0.0, 0.0, 0.0};     //!< influent, midpoint, effluent [pH]
+  double af_bias_lpm = 0.0;                            //!< wastewater flow meter [L/min]
+  double bf_bias_lpm = 0.0;                            //!< base flow meter [L/min]
   PhBiasScope ph_bias_scope = PhBiasScope::kReadings;  //!< where ph_bias reaches
 };
 
 //! Lagged instrument states, initialised as PMBC.BAS sets them.
 struct InstrumentState {
-  double wastewater_flow_lpm = 2.0;          //!< afl [L/min]
-  double base_flow_lpm = 1.11;               //!< bfl [L/min]
+  double wastewater_flow_lpm = 2.0;            //!< afl [L/min]
+  double base_flow_lpm = 1.11;                 //!< bfl [L/min]
   std::array<double, 3> ph = {2.0, 3.5, 7.0};  //!< phinl, ph2l, phoutl [-]
 };
 

@@ -9,8 +9,11 @@ namespace pmbc::model {
 namespace {
 
 std::array<double, kConservedCount> Values(const MixerState& s) {
-  return {s.composition.weak_acid, s.composition.strong_acid, s.composition.salt,
-          s.composition.base, s.temperature_k};
+  return {s.composition.weak_acid,
+          s.composition.strong_acid,
+          s.composition.salt,
+          s.composition.base,
+          s.temperature_k};
 }
 
 }  // namespace
@@ -37,7 +40,10 @@ void AddPass(PlantBalance& b,
   const Composition& c = in.influent.composition;
   // in = dt/60 (AF c_in + BF c_b); the influent carries no base.
   const std::array<double, kConservedCount> inflow = {
-      af * c.weak_acid, af * c.strong_acid, af * c.salt, bf * p.base_concentration,
+      af * c.weak_acid,
+      af * c.strong_acid,
+      af * c.salt,
+      bf * p.base_concentration,
       af * in.influent.temperature_k + bf * p.base_temperature_k};
   const std::array<double, kConservedCount> outlet = Values(outlet_integral);
   const auto m1a = Values(before.mixers[0]), m1b = Values(after.mixers[0]);

@@ -1,5 +1,10 @@
 #include "model/mixer.hpp"
 
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+#include <utility>
+
 #include "model/units.hpp"
 
 namespace pmbc::model {
@@ -67,6 +72,20 @@ void ThesisEulerStep(PlantState& state, const MixerInputs& in, const PlantParams
   b.salt = b.salt + (m2.salt - b.salt) * dt / tau;
   b.base = b.base + (m2.base - b.base) * dt / tau;
   tbl = tbl + (toutc - tbl) * dt / tau;
+}
+
+void RequireFlows(const MixerInputs& in, const char* who) {
+  const std::pair<double, const char*> flows[] = {{in.influent.flow_lpm, "wastewater flow AF"},
+                                                  {in.base_flow_1_lpm, "base flow BF1"},
+                                                  {in.base_flow_2_lpm, "base flow BF2"}};
+  for (const auto& [flow_lpm, name] : flows) {
+    if (!(flow_lpm >= 0.0) || !std::isfinite(flow_lpm)) {
+      std::ostringstream os;
+      os << who << ": " << name << " = " << flow_lpm
+         << " L/min must be a finite, non-negative flow";
+      throw std::invalid_argument(os.str());
+    }
+  }
 }
 
 }  // namespace pmbc::model

@@ -31,7 +31,7 @@ struct PlantParams {
   //! A finishing blender after mixer 2: a third CSTR of fixed volume, same energy balance,
   //! no base injected; the controller still measures mixer 2's effluent. [W89 6.4]
   bool blender = false;
-  double blender_volume_l = 5.2;      //!< residence time 100 s at 3.11 L/min [L]
+  double blender_volume_l = 5.2;  //!< residence time 100 s at 3.11 L/min [L]
 };
 
 //! The inputs of the mixers over one sample, held constant. [SPEC 1.2]
@@ -40,6 +40,10 @@ struct MixerInputs {
   double base_flow_1_lpm = 0.0;  //!< BF1 = split BF into mixer 1 [L/min]
   double base_flow_2_lpm = 0.0;  //!< BF2 = (1 - split) BF into mixer 2 [L/min]
 };
+
+//! Throws std::invalid_argument, the message opened by `who`, when a flow of `in` (AF, BF1,
+//! BF2 [L/min]) is negative or not finite.
+void RequireFlows(const MixerInputs& in, const char* who);
 
 //! The initial mixer states PMBC.BAS sets explicitly (wa2 ... base3), at 298 K. They are
 //! the steady state of the first step composition (0.05, 0.0055, 0.005 mol/L) at

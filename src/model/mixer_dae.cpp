@@ -19,14 +19,6 @@ constexpr std::size_t kSaltIx = static_cast<std::size_t>(VesselComponent::kSalt)
 constexpr std::size_t kBaseIx = static_cast<std::size_t>(VesselComponent::kBase);
 constexpr std::size_t kTemp = static_cast<std::size_t>(VesselComponent::kTemperature);
 
-void RequireFlow(double flow_lpm, const char* name) {
-  if (!(flow_lpm >= 0.0) || !std::isfinite(flow_lpm)) {
-    std::ostringstream os;
-    os << "MixerDae: " << name << " = " << flow_lpm << " L/min must be a finite, non-negative flow";
-    throw std::invalid_argument(os.str());
-  }
-}
-
 // The vessel whose outflow point j measures (point 0, the influent, has none).
 std::size_t VesselOfPoint(std::size_t point) { return point - 1; }
 
@@ -69,9 +61,7 @@ void MixerDae::SetInputs(const MixerInputs& in) {
   const double af = in.influent.flow_lpm;
   const double bf1 = in.base_flow_1_lpm;
   const double bf2 = in.base_flow_2_lpm;
-  RequireFlow(af, "wastewater flow AF");
-  RequireFlow(bf1, "base flow BF1");
-  RequireFlow(bf2, "base flow BF2");
+  RequireFlows(in, "MixerDae");
   if (!(in.influent.temperature_k > 0.0) || !std::isfinite(in.influent.temperature_k)) {
     throw std::invalid_argument("MixerDae: the influent temperature must be finite and > 0 K");
   }
@@ -89,8 +79,11 @@ void MixerDae::SetInputs(const MixerInputs& in) {
   const Composition& c = inputs_.influent.composition;
   const double bc = params_.base_concentration;
   const double tb = params_.base_temperature_k;
-  a1_ = {af * c.weak_acid * per_volume, af * c.strong_acid * per_volume, af * c.salt * per_volume,
-         bf1 * bc * per_volume, (af * in.influent.temperature_k + bf1 * tb) * per_volume};
+  a1_ = {af * c.weak_acid * per_volume,
+         af * c.strong_acid * per_volume,
+         af * c.salt * per_volume,
+         bf1 * bc * per_volume,
+         (af * in.influent.temperature_k + bf1 * tb) * per_volume};
   a2_ = {0.0, 0.0, 0.0, bf2 * bc * per_volume, bf2 * tb * per_volume};
   influent_constants_ = ConstantsAt(in.influent.temperature_k);
 }
@@ -288,7 +281,9 @@ void MixerDae::SetAlgebraicFromPh(std::size_t point, double ph, std::span<double
   y[a + 1] = k.kw / h - c.base;
 }
 
-void MixerDae::SetAlgebraic(std::size_t point, const SpeciationResult& s, std::span<double> y) const {
+void MixerDae::SetAlgebraic(std::size_t point,
+                            const SpeciationResult& s,
+                            std::span<double> y) const {
   const std::size_t a = AlgebraicIndex(point);
   if (formulation_ != IdaFormulation::kXDelta) {
     y[a] = s.ph;

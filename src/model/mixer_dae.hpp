@@ -59,9 +59,9 @@ class MixerDae {
   //! part (an ODE). Throws std::invalid_argument on a non-positive volume.
   MixerDae(const PlantParams& p, IdaFormulation formulation, IdaAlgebra algebra);
 
-  std::size_t size() const { return size_; }                 //!< unknowns [-]
-  std::size_t vessels() const { return vessels_; }           //!< 2, or 3 with a blender [-]
-  std::size_t points() const { return points_; }             //!< points with algebraic unknowns [-]
+  std::size_t size() const { return size_; }        //!< unknowns [-]
+  std::size_t vessels() const { return vessels_; }  //!< 2, or 3 with a blender [-]
+  std::size_t points() const { return points_; }    //!< points with algebraic unknowns [-]
   std::size_t unknowns_per_point() const { return per_point_; }  //!< 1 (pH), 2 (x, delta) or 0
   std::size_t differential_size() const { return kComponents * vessels_; }
   IdaFormulation formulation() const { return formulation_; }
@@ -83,7 +83,9 @@ class MixerDae {
   //! equilibrium rows as the formulation writes them. Returns 0, or +1 (recoverable) when y
   //! is not a legal state: a non-finite unknown, a pH whose [H+] is not a positive finite
   //! double, a non-positive temperature, or (x-delta) [H+] = alpha + x + delta <= 0.
-  int Residual(double t, std::span<const double> y, std::span<const double> yp,
+  int Residual(double t,
+               std::span<const double> y,
+               std::span<const double> yp,
                std::span<double> r) const;
 
   //! The iteration matrix J = dF/dy + cj dF/dy' [IDA Eq. 5], dense and column-major
@@ -120,7 +122,9 @@ class MixerDae {
   //! y'' along the solution at (y, y') [IDA Eq. 7]: y''_d = (Q - K) y'_d exactly (the balances
   //! are linear with constant inputs), y''_a by a forward difference of y'_a over `dt_fd_s`
   //! along (y', y''). For the first step after a restart. Returns 0, or +1 as Residual.
-  int SecondDerivatives(std::span<const double> y, std::span<const double> yp, std::span<double> ypp,
+  int SecondDerivatives(std::span<const double> y,
+                        std::span<const double> yp,
+                        std::span<double> ypp,
                         double dt_fd_s) const;
 
   //! dG of the sample [cal/mol].
@@ -144,7 +148,9 @@ class MixerDae {
   Constants ConstantsAt(double temperature_k) const;
   // The equilibrium row(s) of point j; derivatives only when `derivatives`. false when the
   // state is illegal (the residual's +1).
-  bool EvaluatePoint(std::size_t point, std::span<const double> y, bool derivatives,
+  bool EvaluatePoint(std::size_t point,
+                     std::span<const double> y,
+                     bool derivatives,
                      PointRow& row) const;
 
   PlantParams params_;

@@ -13,9 +13,10 @@
 namespace pmbc::model {
 
 EngineFailure::EngineFailure(EngineFailureInfo info)
-    : std::runtime_error("engine " + info.engine + ": " + info.call + " failed at t = " +
-                         std::to_string(info.time_s) + " s (sample " + std::to_string(info.sample) +
-                         "): " + info.flag_name + (info.message.empty() ? "" : ": " + info.message)),
+    : std::runtime_error("engine " + info.engine + ": " + info.call +
+                         " failed at t = " + std::to_string(info.time_s) + " s (sample " +
+                         std::to_string(info.sample) + "): " + info.flag_name +
+                         (info.message.empty() ? "" : ": " + info.message)),
       info_(std::move(info)) {}
 
 namespace {
@@ -31,9 +32,10 @@ std::string Number(double v) {
 // What is outside the plant's domain in one sample's inputs; nullopt when nothing is.
 std::optional<std::string> InputsOutsideDomain(const MixerInputs& in) {
   const Influent& f = in.influent;
-  const std::pair<const char*, double> flows[] = {{"wastewater flow AF", f.flow_lpm},
-                                                  {"base flow BF1 into mixer 1", in.base_flow_1_lpm},
-                                                  {"base flow BF2 into mixer 2", in.base_flow_2_lpm}};
+  const std::pair<const char*, double> flows[] = {
+      {"wastewater flow AF", f.flow_lpm},
+      {"base flow BF1 into mixer 1", in.base_flow_1_lpm},
+      {"base flow BF2 into mixer 2", in.base_flow_2_lpm}};
   for (const auto& [what, v] : flows) {
     if (!(v >= 0.0) || !std::isfinite(v)) {
       return std::string(what) + " = " + Number(v) +
@@ -94,8 +96,11 @@ PointValues PlantEngine::Step(const MixerInputs& in) {
   static constexpr const char* kPoint[] = {"influent", "midpoint", "effluent", "blender"};
   for (std::size_t j = 0; j < points; ++j) {
     if (!std::isfinite(ph[j])) {
-      Fail("Step", kFailNonFinitePh, std::string("the ") + kPoint[j] + " pH is " + Number(ph[j]),
-           state(), ph);
+      Fail("Step",
+           kFailNonFinitePh,
+           std::string("the ") + kPoint[j] + " pH is " + Number(ph[j]),
+           state(),
+           ph);
     }
   }
   ++samples_;
@@ -123,40 +128,20 @@ void PlantEngine::CheckFinite(const PlantState& state, const char* call) const {
   static constexpr const char* kVessel[] = {"mixer 1 (midpoint)", "mixer 2 (effluent)"};
   for (std::size_t m = 0; m < 2; ++m) {
     if (!Finite(state.mixers[m])) {
-      Fail(call, kFailNonFiniteState, std::string(kVessel[m]) + "'s state is not finite", state,
+      Fail(call,
+           kFailNonFiniteState,
+           std::string(kVessel[m]) + "'s state is not finite",
+           state,
            {kNaN, kNaN, kNaN, kNaN});
     }
   }
   if (blender_ && !Finite(state.blender)) {
-    Fail(call, kFailNonFiniteState, "the blender's state is not finite", state,
+    Fail(call,
+         kFailNonFiniteState,
+         "the blender's state is not finite",
+         state,
          {kNaN, kNaN, kNaN, kNaN});
   }
-}
-
-ThesisEquilibrium ParseThesisEquilibrium(const std::string& name) {
-  if (name == "newton") return ThesisEquilibrium::kNewton;
-  if (name == "robust") return ThesisEquilibrium::kRobust;
-  throw std::invalid_argument("unknown thesis equilibrium '" + name + "'; choose newton or robust");
-}
-
-std::string ToString(ThesisEquilibrium e) {
-  return e == ThesisEquilibrium::kNewton ? "newton" : "robust";
-}
-
-EngineKind ParseEngineKind(const std::string& name) {
-  if (name == "thesis") return EngineKind::kThesis;
-  if (name == "exact") return EngineKind::kExact;
-  if (name == "ida") return EngineKind::kIda;
-  throw std::invalid_argument("unknown engine '" + name + "'; choose thesis, exact or ida");
-}
-
-std::string ToString(EngineKind kind) {
-  switch (kind) {
-    case EngineKind::kThesis: return "thesis";
-    case EngineKind::kExact: return "exact";
-    case EngineKind::kIda: return "ida";
-  }
-  return "thesis";
 }
 
 std::optional<std::string> Validate(EngineKind kind, const EngineOptions& o) {
@@ -167,8 +152,9 @@ std::optional<std::string> Validate(EngineKind kind, const EngineOptions& o) {
     return "Euler substeps apply to the thesis engine only, not to '" + ToString(kind) + "'";
   }
   if (kind != EngineKind::kThesis && (o.thesis_equilibrium != ThesisEquilibrium::kNewton ||
-                                     !(o.thesis_newton == ThesisNewtonOptions{}))) {
-    return "thesis engine options (thesis.equilibrium, thesis.newton_max_passes) apply to the thesis "
+                                      !(o.thesis_newton == ThesisNewtonOptions{}))) {
+    return "thesis engine options (thesis.equilibrium, thesis.newton_max_passes) apply to the "
+           "thesis "
            "engine only, not to '" +
            ToString(kind) + "'";
   }
@@ -198,10 +184,15 @@ std::unique_ptr<PlantEngine> MakeEngine(EngineKind kind,
   if (auto err = Validate(kind, options)) throw std::invalid_argument("MakeEngine: " + *err);
   switch (kind) {
     case EngineKind::kThesis:
-      return std::make_unique<ThesisEngine>(params, initial, options.euler_substeps,
-                                            options.thesis_equilibrium, options.thesis_newton);
-    case EngineKind::kExact: return std::make_unique<ExactEngine>(params, initial);
-    case EngineKind::kIda: return std::make_unique<IdaEngine>(params, initial, options.ida);
+      return std::make_unique<ThesisEngine>(params,
+                                            initial,
+                                            options.euler_substeps,
+                                            options.thesis_equilibrium,
+                                            options.thesis_newton);
+    case EngineKind::kExact:
+      return std::make_unique<ExactEngine>(params, initial);
+    case EngineKind::kIda:
+      return std::make_unique<IdaEngine>(params, initial, options.ida);
   }
   throw std::invalid_argument("MakeEngine: unknown engine kind");
 }

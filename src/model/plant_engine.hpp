@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "common/name_table.hpp"
 #include "model/equilibrium_thesis.hpp"
 #include "model/ida_options.hpp"
 #include "model/mixer.hpp"
@@ -18,19 +19,19 @@ namespace pmbc::model {
 //! True values at the three points after one pass: influent, midpoint, effluent; and the
 //! blender's, when the plant has one (NaN otherwise).
 struct PointValues {
-  std::array<double, 3> ph{};             //!< [-]
-  std::array<double, 3> temperature_k{};  //!< [K]
+  std::array<double, 3> ph{};                                             //!< [-]
+  std::array<double, 3> temperature_k{};                                  //!< [K]
   double ph_blend = std::numeric_limits<double>::quiet_NaN();             //!< [-]
   double temperature_blend_k = std::numeric_limits<double>::quiet_NaN();  //!< [K]
 };
 
 //! Work counters of an engine over a run.
 struct EngineStats {
-  long long steps = 0;               //!< passes [-]
-  long long newton_iterations = 0;   //!< accepted Newton steps, all points [-]
-  long long singular_restarts = 0;   //!< det = 0 restarts [-]
-  long long negative_restarts = 0;   //!< [H+] < 0 restarts [-]
-  long long not_converged = 0;       //!< solves that hit their iteration cap [-]
+  long long steps = 0;                  //!< passes [-]
+  long long newton_iterations = 0;      //!< accepted Newton steps, all points [-]
+  long long singular_restarts = 0;      //!< det = 0 restarts [-]
+  long long negative_restarts = 0;      //!< [H+] < 0 restarts [-]
+  long long not_converged = 0;          //!< solves that hit their iteration cap [-]
   long long speciation_iterations = 0;  //!< robust SolveSpeciation iterations, all points [-]
   // The ida engine's counters (0 for the others), summed over every restart [-]:
   long long ida_steps = 0;                    //!< IDAGetNumSteps
@@ -59,14 +60,14 @@ inline constexpr const char* kFailNonFiniteSetpoint = "NON_FINITE_SETPOINT";  //
 //! What a run that failed numerically reports: where, why and the plant's state there. Every
 //! failure of a run takes this form, whichever engine or solver it came from.
 struct EngineFailureInfo {
-  std::string engine;       //!< the engine's name
-  long long sample = 0;     //!< index of the sample that failed (0 = the first) [-]
-  double time_s = 0.0;      //!< plant time reached: IDA's, else the failing sample's end [s]
-  int flag = 0;             //!< the integrator's return flag (IDA: < 0; 0 for the others) [-]
-  std::string flag_name;    //!< e.g. "IDA_CONV_FAIL", kFailNewtonCap
-  std::string call;         //!< the call that failed, e.g. "IDASolve", "ThesisSpeciation"
-  std::string message;      //!< what went wrong (the integrator's own message, for IDA)
-  PlantState state;         //!< the vessels at time_s
+  std::string engine;     //!< the engine's name
+  long long sample = 0;   //!< index of the sample that failed (0 = the first) [-]
+  double time_s = 0.0;    //!< plant time reached: IDA's, else the failing sample's end [s]
+  int flag = 0;           //!< the integrator's return flag (IDA: < 0; 0 for the others) [-]
+  std::string flag_name;  //!< e.g. "IDA_CONV_FAIL", kFailNewtonCap
+  std::string call;       //!< the call that failed, e.g. "IDASolve", "ThesisSpeciation"
+  std::string message;    //!< what went wrong (the integrator's own message, for IDA)
+  PlantState state;       //!< the vessels at time_s
   //! pH of the influent, midpoint, effluent and blender at time_s (NaN: none) [-]
   std::array<double, 4> ph{std::numeric_limits<double>::quiet_NaN(),
                            std::numeric_limits<double>::quiet_NaN(),
@@ -94,8 +95,7 @@ class EngineFailure : public std::runtime_error {
 class PlantEngine {
  public:
   //! `params`: the plant the engine simulates (its dt and blender are what Step checks).
-  explicit PlantEngine(const PlantParams& params)
-      : dt_s_(params.dt_s), blender_(params.blender) {}
+  explicit PlantEngine(const PlantParams& params) : dt_s_(params.dt_s), blender_(params.blender) {}
   virtual ~PlantEngine() = default;
 
   //! Advance one sample dt with inputs `in` held constant; pH at the end of the sample with
@@ -141,10 +141,14 @@ enum class EngineKind {
   kExact,   //!< the exact exponential solution + the robust speciation (the reference)
   kIda,     //!< the plant as one DAE in SUNDIALS IDA (ida_engine.hpp)
 };
+inline constexpr NameTable<EngineKind> kEngineNames{
+    {{EngineKind::kThesis, "thesis"}, {EngineKind::kExact, "exact"}, {EngineKind::kIda, "ida"}}};
 
 //! "thesis", "exact" or "ida"; throws std::invalid_argument naming the choices.
-EngineKind ParseEngineKind(const std::string& name);
-std::string ToString(EngineKind kind);
+inline EngineKind ParseEngineKind(const std::string& name) {
+  return kEngineNames.Parse(name, "engine");
+}
+inline std::string ToString(EngineKind kind) { return std::string(kEngineNames.Name(kind)); }
 
 //! How the thesis engine solves the equilibrium at each point after its Euler step.
 enum class ThesisEquilibrium {
@@ -153,10 +157,16 @@ enum class ThesisEquilibrium {
   //! warm-started from the point's previous pH, as the exact engine solves it.
   kRobust,
 };
+inline constexpr NameTable<ThesisEquilibrium> kThesisEquilibriumNames{
+    {{ThesisEquilibrium::kNewton, "newton"}, {ThesisEquilibrium::kRobust, "robust"}}};
 
 //! "newton" or "robust"; throws std::invalid_argument naming the choices.
-ThesisEquilibrium ParseThesisEquilibrium(const std::string& name);
-std::string ToString(ThesisEquilibrium e);
+inline ThesisEquilibrium ParseThesisEquilibrium(const std::string& name) {
+  return kThesisEquilibriumNames.Parse(name, "thesis equilibrium");
+}
+inline std::string ToString(ThesisEquilibrium e) {
+  return std::string(kThesisEquilibriumNames.Name(e));
+}
 
 //! Settings of an engine beyond the plant's parameters.
 struct EngineOptions {

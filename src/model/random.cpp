@@ -2,7 +2,6 @@
 
 #include <bit>
 #include <cmath>
-#include <stdexcept>
 
 namespace pmbc::model {
 
@@ -43,19 +42,7 @@ std::uint64_t Pcg64Random::NextU64() {
   return std::rotr(hi ^ lo, static_cast<int>(rot));
 }
 
-double Pcg64Random::Uniform() {
-  return static_cast<double>(NextU64() >> 11) * 0x1.0p-53;
-}
-
-RandomKind ParseRandomKind(const std::string& name) {
-  if (name == "qbasic") return RandomKind::kQBasic;
-  if (name == "pcg64") return RandomKind::kPcg64;
-  throw std::invalid_argument("unknown random stream '" + name + "'; choose qbasic or pcg64");
-}
-
-std::string ToString(RandomKind kind) {
-  return kind == RandomKind::kQBasic ? "qbasic" : "pcg64";
-}
+double Pcg64Random::Uniform() { return static_cast<double>(NextU64() >> 11) * 0x1.0p-53; }
 
 std::unique_ptr<RandomStream> MakeRandomStream(RandomKind kind, std::int64_t seed) {
   if (kind == RandomKind::kQBasic) {

@@ -6,6 +6,8 @@
 #include <memory>
 #include <string>
 
+#include "common/name_table.hpp"
+
 namespace pmbc::model {
 
 //! A deterministic stream of uniform numbers on [0, 1) [-].
@@ -58,10 +60,14 @@ class Pcg64Random final : public RandomStream {
 
 //! Which random stream a run draws from.
 enum class RandomKind { kQBasic, kPcg64 };
+inline constexpr NameTable<RandomKind> kRandomNames{
+    {{RandomKind::kQBasic, "qbasic"}, {RandomKind::kPcg64, "pcg64"}}};
 
 //! Parses "qbasic" or "pcg64"; throws std::invalid_argument naming the choices.
-RandomKind ParseRandomKind(const std::string& name);
-std::string ToString(RandomKind kind);
+inline RandomKind ParseRandomKind(const std::string& name) {
+  return kRandomNames.Parse(name, "random stream");
+}
+inline std::string ToString(RandomKind kind) { return std::string(kRandomNames.Name(kind)); }
 
 //! A stream of `kind` seeded with `seed` (RANDOMIZE seed for kQBasic).
 std::unique_ptr<RandomStream> MakeRandomStream(RandomKind kind, std::int64_t seed);

@@ -7,7 +7,6 @@
 
 #include <ida/ida.h>
 #include <nvector/nvector_serial.h>
-#include <sundials/sundials_context.hpp>
 #include <sundials/sundials_linearsolver.h>
 #include <sundials/sundials_matrix.h>
 
@@ -16,6 +15,7 @@
 #include <span>
 #include <stdexcept>
 #include <string>
+#include <sundials/sundials_context.hpp>
 #include <type_traits>
 
 namespace pmbc::model {

@@ -37,9 +37,8 @@ std::vector<TitrationPoint> TitrationCurve(const Composition& acid,
   SpeciationOptions so;
   for (int i = 0; i < options.points; ++i) {
     Composition c = acid;
-    c.base = options.base_min +
-             (options.base_max - options.base_min) * static_cast<double>(i) /
-                 static_cast<double>(options.points - 1);
+    c.base = options.base_min + (options.base_max - options.base_min) * static_cast<double>(i) /
+                                    static_cast<double>(options.points - 1);
     const SpeciationResult s = SolveSpeciationK(c, ka, kw, so);
     so.ph_guess = s.ph;
     const double h = s.hydrogen;

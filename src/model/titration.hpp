@@ -18,9 +18,9 @@ struct TitrationPoint {
 
 //! Options of TitrationCurve: base from base_min to base_max [mol/L] in `points` steps.
 struct TitrationOptions {
-  double base_min = 0.0;   //!< [mol/L]
-  double base_max = 0.1;   //!< [mol/L]
-  int points = 201;        //!< number of points, >= 2 [-]
+  double base_min = 0.0;  //!< [mol/L]
+  double base_max = 0.1;  //!< [mol/L]
+  int points = 201;       //!< number of points, >= 2 [-]
 };
 
 //! Titrates `acid` (its `base` field is ignored) with strong base at dG [cal/mol] and

@@ -6,10 +6,10 @@ namespace pmbc::model {
 //! Valve settings [PMBC.BAS pictl]: a first-order approach to the set point, tau about
 //! 0.64 s (the text speaks of 2.5 s and a PI loop at 5 Hz).
 struct ValveOptions {
-  double kc = 20.0;      //!< [-]
-  double cv = 0.7;       //!< [-]
-  double taui_s = 0.4;   //!< [s]
-  double dt_s = 0.2;     //!< [s]
+  double kc = 20.0;     //!< [-]
+  double cv = 0.7;      //!< [-]
+  double taui_s = 0.4;  //!< [s]
+  double dt_s = 0.2;    //!< [s]
 };
 
 //! One valve step: BF += dt kc cv / (taui (12 + kc cv)) (BFsp - BF)  [L/min]

@@ -3,6 +3,7 @@
 // and ends with the rows of an uninterrupted run; failed cases are stored and the batch
 // goes on; a db of another study is refused; the golden comparison passes on the test
 // suite's golden set and catches a deliberately moved number (exit 3 and the listing).
+#include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
 
@@ -11,11 +12,9 @@
 #include <string>
 #include <thread>
 
-#include <gtest/gtest.h>
-
 #include "batch_test_util.hpp"
-#include "cli_test_util.hpp"
-#include "measures.hpp"
+#include "scenario/measures.hpp"
+#include "test_util/test_util.hpp"
 
 namespace pmbc::app {
 namespace {
@@ -26,11 +25,11 @@ using batch_test::ExpectWholeRows;
 using batch_test::kLargeCases;
 using batch_test::kLargeStudy;
 using batch_test::QueryInt;
-using cli_test::Contains;
-using cli_test::ReadText;
-using cli_test::RunPmbc;
-using cli_test::ScratchDir;
-using cli_test::WriteText;
+using test::Contains;
+using test::ReadText;
+using test::RunPmbc;
+using test::ScratchDir;
+using test::WriteText;
 
 const std::string kSource = PMBC_SOURCE_DIR;
 
@@ -41,11 +40,13 @@ TEST(Batch, Table65GivesTheSameResultsTableWithOneAndTwoJobs) {
   ASSERT_EQ(one.exit_code, 0) << one.err;
   const auto two = RunPmbc(dir, "batch '" + study + "' --db j2.sqlite --jobs 2 --progress none");
   ASSERT_EQ(two.exit_code, 0) << two.err;
-  EXPECT_TRUE(Contains(one.out, "study table-6-5: 20 cases (5 settings x seeds 137, 747, 274, 3117, qbasic)"));
+  EXPECT_TRUE(Contains(
+      one.out, "study table-6-5: 20 cases (5 settings x seeds 137, 747, 274, 3117, qbasic)"));
   EXPECT_TRUE(Contains(two.out, "j2.sqlite holds 20 of 20 cases: 20 ok, 0 failed"));
   const std::string d1 = Dump(dir / "j1.sqlite");
   // 10 columns before the measures, the measures, settings and summary, and a separator per row
-  EXPECT_EQ(std::count(d1.begin(), d1.end(), '\n'), static_cast<std::ptrdiff_t>(20 * (10 + Measures().size() + 2 + 1)));
+  EXPECT_EQ(std::count(d1.begin(), d1.end(), '\n'),
+            static_cast<std::ptrdiff_t>(20 * (10 + scenario::Measures().size() + 2 + 1)));
   EXPECT_EQ(d1, Dump(dir / "j2.sqlite"));
   EXPECT_EQ(QueryInt(dir / "j2.sqlite", "SELECT count(DISTINCT worker) FROM timings"), 2);
   // Progress goes to standard error only: lines, as stderr is not a terminal here.
@@ -62,8 +63,8 @@ TEST(Batch, Table65GivesTheSameResultsTableWithOneAndTwoJobs) {
 TEST(Batch, ResumesAfterKill9WithOnlyTheMissingCasesAndTheSameRows) {
   ScratchDir dir;
   WriteText(dir / "large.toml", kLargeStudy);
-  const pid_t pid =
-      batch_test::Spawn(dir, PMBC_EXE, {"batch", "large.toml", "--db", "killed.sqlite", "--jobs", "1"});
+  const pid_t pid = batch_test::Spawn(
+      dir, PMBC_EXE, {"batch", "large.toml", "--db", "killed.sqlite", "--jobs", "1"});
   ASSERT_GT(pid, 0);
   int seen = -1;
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
@@ -83,11 +84,13 @@ TEST(Batch, ResumesAfterKill9WithOnlyTheMissingCasesAndTheSameRows) {
 
   const auto resumed = RunPmbc(dir, "batch large.toml --db killed.sqlite --jobs 2");
   ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
-  EXPECT_TRUE(Contains(resumed.out, std::to_string(stored) + " already in killed.sqlite, " +
-                                        std::to_string(kLargeCases - stored) + " to run with 2 jobs"));
+  EXPECT_TRUE(Contains(resumed.out,
+                       std::to_string(stored) + " already in killed.sqlite, " +
+                           std::to_string(kLargeCases - stored) + " to run with 2 jobs"));
   EXPECT_TRUE(Contains(resumed.out, "holds 300 of 300 cases: 300 ok, 0 failed"));
   EXPECT_EQ(QueryInt(dir / "killed.sqlite", "SELECT count(*) FROM timings WHERE jobs = 1"), stored);
-  EXPECT_EQ(QueryInt(dir / "killed.sqlite", "SELECT count(*) FROM timings WHERE jobs = 2"), kLargeCases - stored);
+  EXPECT_EQ(QueryInt(dir / "killed.sqlite", "SELECT count(*) FROM timings WHERE jobs = 2"),
+            kLargeCases - stored);
 
   const auto whole = RunPmbc(dir, "batch large.toml --db whole.sqlite --jobs 2 --progress none");
   ASSERT_EQ(whole.exit_code, 0) << whole.err;
@@ -113,11 +116,13 @@ values = [[5000.0], [100000.0]]
   auto r = RunPmbc(dir, "batch fail.toml --db f.sqlite --jobs 2");
   EXPECT_EQ(r.exit_code, 1) << r.err;
   EXPECT_TRUE(Contains(r.out, "f.sqlite holds 4 of 4 cases: 2 ok, 2 failed"));
-  EXPECT_TRUE(Contains(r.err, "(dg=100000 seed=747) failed: engine thesis: ThesisSpeciation failed "
-                             "at t = 28.6"));
+  EXPECT_TRUE(Contains(r.err,
+                       "(dg=100000 seed=747) failed: engine thesis: ThesisSpeciation failed "
+                       "at t = 28.6"));
   EXPECT_TRUE(Contains(r.err, "NEWTON_MAX_PASSES"));
-  EXPECT_EQ(QueryInt(dir / "f.sqlite", "SELECT count(*) FROM results WHERE status = 'failed' AND error IS NOT NULL "
-                                       "AND json_extract(coordinates, '$.dg') = '100000'"),
+  EXPECT_EQ(QueryInt(dir / "f.sqlite",
+                     "SELECT count(*) FROM results WHERE status = 'failed' AND error IS NOT NULL "
+                     "AND json_extract(coordinates, '$.dg') = '100000'"),
             2);
   r = RunPmbc(dir, "batch fail.toml --db f.sqlite");
   EXPECT_EQ(r.exit_code, 1);
@@ -149,21 +154,25 @@ TEST(Batch, GoldenComparisonPassesOnTheGoldenSetAndCatchesAMovedNumber) {
   const std::string golden = kSource + "/tests/data/golden-small.csv";
   auto r = RunPmbc(dir, "batch '" + small + "' --compare '" + golden + "' --progress none");
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
-  EXPECT_TRUE(Contains(r.out, "compared 4 golden cases (92 values)"));  // status and 22 measures each
+  EXPECT_TRUE(
+      Contains(r.out, "compared 4 golden cases (92 values)"));  // status and 22 measures each
   EXPECT_TRUE(Contains(r.out, "within default=rel:1e-09: 0 moved"));
 
   // A golden number moved by 0.01: caught, listed with the case, golden and new values.
   std::string text = ReadText(golden);
   const std::string iae = "499.3507605655497";
-  ASSERT_NE(text.find(iae), std::string::npos) << "regenerate tests/data/golden-small.csv (see the study file)";
+  ASSERT_NE(text.find(iae), std::string::npos)
+      << "regenerate tests/data/golden-small.csv (see the study file)";
   text.replace(text.find(iae), iae.size(), "499.3607605655497");
   WriteText(dir / "moved.csv", text);
-  r = RunPmbc(dir, "batch '" + small + "' --compare moved.csv --tolerance iae=abs:1e-3,default=rel:1e-9");
+  r = RunPmbc(
+      dir, "batch '" + small + "' --compare moved.csv --tolerance iae=abs:1e-3,default=rel:1e-9");
   EXPECT_EQ(r.exit_code, 3) << r.out << r.err;
   EXPECT_TRUE(Contains(r.out, "1 moved"));
   EXPECT_TRUE(Contains(r.out, "| case | coordinates | measure | golden | new | tolerance |"));
-  EXPECT_TRUE(Contains(r.out, "| split.fixed=0.6 seed=137 | iae | 499.3607605655497 | "
-                              "499.3507605655497 | abs:0.001 |"));
+  EXPECT_TRUE(Contains(r.out,
+                       "| split.fixed=0.6 seed=137 | iae | 499.3607605655497 | "
+                       "499.3507605655497 | abs:0.001 |"));
   r = RunPmbc(dir, "batch '" + small + "' --compare moved.csv --tolerance iae=abs:0.1");
   EXPECT_EQ(r.exit_code, 0) << r.out;
 
@@ -194,11 +203,13 @@ TEST(Batch, InputErrorsExitWithCode2) {
   WriteText(dir / "bad.toml", "[study]\nseeds = [1]\n[[axis]]\nkey = \"k2\"\nvalues = [\"x\"]\n");
   r = RunPmbc(dir, "batch bad.toml");
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_TRUE(Contains(r.err, "bad.toml:5:11: key 'controller.k2_base': expected a number, found a string"));
+  EXPECT_TRUE(Contains(
+      r.err, "bad.toml:5:11: key 'controller.k2_base': expected a number, found a string"));
   r = RunPmbc(dir, "batch '" + kSource + "/tests/data/study-small.toml' --jobs 0");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_TRUE(Contains(r.err, "--jobs 0: choose 1 to 256"));
-  r = RunPmbc(dir, "batch '" + kSource + "/tests/data/study-small.toml' --db no/such/folder/x.sqlite");
+  r = RunPmbc(dir,
+              "batch '" + kSource + "/tests/data/study-small.toml' --db no/such/folder/x.sqlite");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_TRUE(Contains(r.err, "cannot open results db 'no/such/folder/x.sqlite'"));
 }

@@ -12,14 +12,14 @@
 #include <string>
 #include <vector>
 
-#include "cli_test_util.hpp"
-#include "results_db.hpp"
+#include "batch/results_db.hpp"
+#include "test_util/test_util.hpp"
 
 namespace pmbc::app::batch_test {
 
 //! The results table of `db` as text (ResultsDb::DumpResults): equal dumps, equal tables.
 inline std::string Dump(const std::filesystem::path& db) {
-  return ResultsDb::OpenExisting(db.string())->DumpResults();
+  return batch::ResultsDb::OpenExisting(db.string())->DumpResults();
 }
 
 //! The first column of the first row of `sql` on `db`, or -1 when there is none (e.g. while
@@ -56,7 +56,7 @@ inline void ExpectWholeRows(const std::filesystem::path& db, int stored) {
 
 //! Starts `exe args...` in dir.work() in the background, with standard input, output and
 //! error on /dev/null. Returns its pid (a child of this process).
-inline pid_t Spawn(const cli_test::ScratchDir& dir,
+inline pid_t Spawn(const test::ScratchDir& dir,
                    const std::string& exe,
                    const std::vector<std::string>& args) {
   const pid_t pid = ::fork();

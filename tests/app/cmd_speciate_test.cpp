@@ -5,25 +5,25 @@
 #include <string>
 #include <vector>
 
-#include "atomic_file.hpp"
-#include "cli_test_util.hpp"
-#include "csv.hpp"
+#include "io/atomic_file.hpp"
+#include "io/csv.hpp"
 #include "model/composition.hpp"
 #include "model/equilibrium.hpp"
 #include "model/equilibrium_thesis.hpp"
 #include "model/water.hpp"
 #include "model/weak_acid.hpp"
+#include "test_util/test_util.hpp"
 
 namespace pmbc::app {
 namespace {
 
-using cli_test::Contains;
-using cli_test::ReadText;
-using cli_test::RunPmbc;
-using cli_test::RunResult;
-using cli_test::ScratchDir;
-using cli_test::SplitLines;
-using cli_test::WriteText;
+using test::Contains;
+using test::ReadText;
+using test::RunPmbc;
+using test::RunResult;
+using test::ScratchDir;
+using test::SplitLines;
+using test::WriteText;
 
 const std::string kHeader = "weak_acid,strong_acid,salt,base,dg,temperature\n";
 // Three rows, on lines 2-4; the bad-input tests spoil line 4.
@@ -38,12 +38,12 @@ struct Input {
 std::string CsvText(const std::vector<Input>& inputs) {
   std::string text = kHeader;
   for (const Input& in : inputs) {
-    text += JoinCsvCells({FormatDouble(in.weak_acid),
-                          FormatDouble(in.strong_acid),
-                          FormatDouble(in.salt),
-                          FormatDouble(in.base),
-                          FormatDouble(in.dg),
-                          FormatDouble(in.temperature)}) +
+    text += io::JoinCsvCells({io::FormatDouble(in.weak_acid),
+                              io::FormatDouble(in.strong_acid),
+                              io::FormatDouble(in.salt),
+                              io::FormatDouble(in.base),
+                              io::FormatDouble(in.dg),
+                              io::FormatDouble(in.temperature)}) +
             "\n";
   }
   return text;
@@ -87,7 +87,7 @@ TEST(Speciate, WritesInputColumnsThenResultsMatchingSolveSpeciation) {
   EXPECT_EQ(r.out, "");
   EXPECT_EQ(r.err, "");
 
-  const CsvTable out = ReadCsvFile((dir / "ph.csv").string());
+  const io::CsvTable out = io::ReadCsvFile((dir / "ph.csv").string());
   EXPECT_EQ(out.header,
             (std::vector<std::string>{"weak_acid",
                                       "strong_acid",
@@ -103,10 +103,10 @@ TEST(Speciate, WritesInputColumnsThenResultsMatchingSolveSpeciation) {
   const std::vector<std::string> in_lines = SplitLines(text);
   ASSERT_EQ(out.rows.size(), inputs.size());
   for (std::size_t i = 0; i < inputs.size(); ++i) {
-    const CsvRow& row = out.rows[i];
+    const io::CsvRow& row = out.rows[i];
     // The input cells come back as read.
     const std::vector<std::string> in_cells(row.cells.begin(), row.cells.begin() + 6);
-    EXPECT_EQ(JoinCsvCells(in_cells), in_lines[i + 1]);
+    EXPECT_EQ(io::JoinCsvCells(in_cells), in_lines[i + 1]);
     const Input& in = inputs[i];
     const model::SpeciationResult s = model::SolveSpeciation({.weak_acid = in.weak_acid,
                                                               .strong_acid = in.strong_acid,
@@ -135,7 +135,7 @@ TEST(Speciate, ThesisSolverWarmStartsEachRowFromThePreviousRow) {
   const std::string text = CsvText(inputs);
   const RunResult r = Speciate(dir, text, "--solver thesis");
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  const CsvTable out = ReadCsvFile((dir / "ph.csv").string());
+  const io::CsvTable out = io::ReadCsvFile((dir / "ph.csv").string());
   ASSERT_EQ(out.rows.size(), inputs.size());
   const std::size_t ph = out.ColumnIndex("ph");
   const std::size_t x = out.ColumnIndex("x");
@@ -154,7 +154,7 @@ TEST(Speciate, ThesisSolverWarmStartsEachRowFromThePreviousRow) {
                                 model::DissociationConstant(in.dg, in.temperature),
                                 model::WaterIonProduct(in.temperature),
                                 state);
-    const CsvRow& row = out.rows[i];
+    const io::CsvRow& row = out.rows[i];
     EXPECT_EQ(out.Number(row, ph), s.ph) << "row " << i;
     EXPECT_EQ(out.Number(row, x), state.x) << "row " << i;
     EXPECT_EQ(out.Number(row, delta), state.delta) << "row " << i;
@@ -187,7 +187,7 @@ TEST(Speciate, AcceptsAnyColumnOrderSpacesAndCrlfAndPassesExtraColumnsThrough) {
             "iterations,restarts");
   EXPECT_EQ(lines[1].rfind("A1,298,5000,0,0.005,0.0055,0.05,", 0), 0u) << lines[1];
   EXPECT_EQ(lines[2].rfind("B2,298,5000,0.05,0.005,0.0055,0.05,", 0), 0u) << lines[2];
-  const CsvTable out = ReadCsvFile((dir / "ph.csv").string());
+  const io::CsvTable out = io::ReadCsvFile((dir / "ph.csv").string());
   const double ph =
       model::SolveSpeciation({.weak_acid = 0.05, .strong_acid = 0.0055, .salt = 0.005}, 5000, 298)
           .ph;
@@ -298,7 +298,7 @@ TEST(Speciate, AcceptsATemperatureOutsideTheFitRangeWithAllowExtrapolation) {
   const RunResult r =
       Speciate(dir, kHeader + "0.05,0.0055,0.005,0.06,5000,350\n", "--allow-extrapolation");
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  const CsvTable out = ReadCsvFile((dir / "ph.csv").string());
+  const io::CsvTable out = io::ReadCsvFile((dir / "ph.csv").string());
   const double ph =
       model::SolveSpeciation(
           {.weak_acid = 0.05, .strong_acid = 0.0055, .salt = 0.005, .base = 0.06}, 5000, 350)

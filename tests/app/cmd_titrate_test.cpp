@@ -6,22 +6,22 @@
 #include <string>
 #include <vector>
 
-#include "cli_test_util.hpp"
-#include "csv.hpp"
+#include "io/csv.hpp"
 #include "model/composition.hpp"
 #include "model/equilibrium.hpp"
 #include "model/water.hpp"
 #include "model/weak_acid.hpp"
+#include "test_util/test_util.hpp"
 
 namespace pmbc::app {
 namespace {
 
-using cli_test::Contains;
-using cli_test::ReadText;
-using cli_test::RunPmbc;
-using cli_test::RunResult;
-using cli_test::ScratchDir;
-using cli_test::SplitLines;
+using test::Contains;
+using test::ReadText;
+using test::RunPmbc;
+using test::RunResult;
+using test::ScratchDir;
+using test::SplitLines;
 
 // The thesis's base wastewater [mol/L], dG [cal/mol], T [K]. [SPEC 1.5]
 constexpr model::Composition kBaseWastewater{
@@ -59,7 +59,7 @@ TEST(Titrate, WritesTheRequestedPointsWithMonotonePhAndPositiveGain) {
   ScratchDir dir;
   const RunResult r = RunPmbc(dir, "titrate --points 51 --base-max 0.08 --out t.csv");
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  const CsvTable t = ReadCsvFile((dir / "t.csv").string());
+  const io::CsvTable t = io::ReadCsvFile((dir / "t.csv").string());
   EXPECT_EQ(t.header, (std::vector<std::string>{"base_mol_per_l", "ph", "gain"}));
   ASSERT_EQ(t.rows.size(), 51u);
   EXPECT_EQ(t.Number(t.rows.front(), 0), 0.0);
@@ -75,7 +75,7 @@ TEST(Titrate, DefaultsAreTheThesisBaseWastewaterFrom0To0Point1MolPerLIn201Points
   ScratchDir dir;
   const RunResult r = RunPmbc(dir, "titrate");
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  const CsvTable t = ParseCsv(r.out, "stdout");
+  const io::CsvTable t = io::ParseCsv(r.out, "stdout");
   ASSERT_EQ(t.rows.size(), 201u);
   EXPECT_EQ(t.Number(t.rows.front(), 0), 0.0);
   EXPECT_EQ(t.Number(t.rows.back(), 0), 0.1);
@@ -95,7 +95,7 @@ TEST(Titrate, CompositionFlagsChangeTheCurve) {
                               "--dg 7000 --temperature 283 --base-min 0.01 --base-max 0.05 "
                               "--points 5");
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  const CsvTable t = ParseCsv(r.out, "stdout");
+  const io::CsvTable t = io::ParseCsv(r.out, "stdout");
   ASSERT_EQ(t.rows.size(), 5u);
   const model::Composition acid{.weak_acid = 0.03, .strong_acid = 0.01, .salt = 0.00005};
   for (std::size_t i = 0; i < t.rows.size(); ++i) {
@@ -113,7 +113,7 @@ TEST(Titrate, GainIsTheSlopeOfThePhColumn) {
   ScratchDir dir;
   const RunResult r = RunPmbc(dir, "titrate --points 2001");
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  const CsvTable t = ParseCsv(r.out, "stdout");
+  const io::CsvTable t = io::ParseCsv(r.out, "stdout");
   // Central differences on the smooth parts of the curve, before and after equivalence
   // (base 0.01, 0.03 and 0.08 mol/L).
   for (const std::size_t i : {200u, 600u, 1600u}) {
@@ -133,7 +133,7 @@ TEST(Titrate, WritesOnlyCsvToStdoutAndOneSummaryLineToStderr) {
   ASSERT_EQ(lines.size(), 12u);
   EXPECT_EQ(lines[0], "base_mol_per_l,ph,gain");
   for (std::size_t i = 1; i < lines.size(); ++i) {
-    const CsvTable row = ParseCsv("a,b,c\n" + lines[i], "line");
+    const io::CsvTable row = io::ParseCsv("a,b,c\n" + lines[i], "line");
     for (std::size_t c = 0; c < 3; ++c) {
       EXPECT_NO_THROW((void)row.Number(row.rows[0], c)) << lines[i];
     }
@@ -159,7 +159,7 @@ TEST(Titrate, PrintsAHumanSummaryToStdoutWhenWritingAFile) {
 
   // The base at pH 7: the linear interpolation between the two CSV points around pH 7,
   // printed to 6 significant digits.
-  const CsvTable t = ReadCsvFile((dir / "titration.csv").string());
+  const io::CsvTable t = io::ReadCsvFile((dir / "titration.csv").string());
   double interpolated = NAN;
   for (std::size_t i = 0; i + 1 < t.rows.size(); ++i) {
     const double b0 = t.Number(t.rows[i], 0), p0 = t.Number(t.rows[i], 1);

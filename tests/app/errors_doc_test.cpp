@@ -1,15 +1,15 @@
 // docs/errors.md's tables (bad input, numerical failures) are what the program does: each row's
 // command, run in a scratch folder holding a copy of tests/data/errors, exits with the row's
 // code, prints the row's first line on standard error, and leaves no file behind.
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <filesystem>
 #include <sstream>
 #include <string>
 #include <vector>
 
-#include <gtest/gtest.h>
-
-#include "cli_test_util.hpp"
+#include "test_util/test_util.hpp"
 
 namespace pmbc::app {
 namespace {
@@ -43,10 +43,10 @@ std::vector<std::string> Cells(const std::string& line) {
 }
 
 std::vector<Row> ErrorRows() {
-  const std::string doc = cli_test::ReadText(fs::path(PMBC_SOURCE_DIR) / "docs" / "errors.md");
+  const std::string doc = test::ReadText(fs::path(PMBC_SOURCE_DIR) / "docs" / "errors.md");
   std::vector<Row> rows;
   bool in_table = false;
-  for (const std::string& line : cli_test::SplitLines(doc)) {
+  for (const std::string& line : test::SplitLines(doc)) {
     // The bad-input table and the numerical-failure table.
     if (line.rfind("| input | command |", 0) == 0 || line.rfind("| failure | command |", 0) == 0) {
       in_table = true;
@@ -67,15 +67,17 @@ std::vector<Row> ErrorRows() {
 TEST(ErrorsDoc, EveryRowIsWhatThePmbcBinaryDoes) {
   const auto rows = ErrorRows();
   ASSERT_GE(rows.size(), 25u);
-  EXPECT_GE(std::count_if(rows.begin(), rows.end(), [](const Row& r) { return r.exit_code == 1; }), 5);
+  EXPECT_GE(std::count_if(rows.begin(), rows.end(), [](const Row& r) { return r.exit_code == 1; }),
+            5);
   for (const Row& row : rows) {
     SCOPED_TRACE(row.command);
-    cli_test::ScratchDir dir;
+    test::ScratchDir dir;
     fs::create_directories(dir / "tests" / "data");
-    fs::copy(fs::path(PMBC_SOURCE_DIR) / "tests" / "data" / "errors", dir / "tests" / "data" / "errors");
-    const auto r = cli_test::RunPmbc(dir, row.command);
+    fs::copy(fs::path(PMBC_SOURCE_DIR) / "tests" / "data" / "errors",
+             dir / "tests" / "data" / "errors");
+    const auto r = test::RunPmbc(dir, row.command);
     EXPECT_EQ(r.exit_code, row.exit_code);
-    const auto lines = cli_test::SplitLines(r.err);
+    const auto lines = test::SplitLines(r.err);
     ASSERT_FALSE(lines.empty());
     EXPECT_EQ(lines.front(), row.message);
     EXPECT_EQ(dir.WorkEntries(), std::vector<std::string>{"tests"});

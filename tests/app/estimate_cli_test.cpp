@@ -3,16 +3,17 @@
 // and standard errors, readings on one plateau give 'not identifiable', and every bad input
 // exits 2 naming its line, with no file written.
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <ostream>
 #include <string>
 #include <vector>
 
-#include <gtest/gtest.h>
+#include "test_util/test_util.hpp"
 
-#include "cli_test_util.hpp"
-
-namespace pmbc::app::cli_test {
+namespace pmbc::app {
+using namespace pmbc::test;  // the scratch folder and RunPmbc
 namespace {
 
 // A titration of one weak acid (0.05 mol/L, dG 5000 cal/mol) without dilution, as a point
@@ -301,4 +302,4 @@ TEST(EstimateCli, BadRunCsvRowsNameTheirLine) {
 }
 
 }  // namespace
-}  // namespace pmbc::app::cli_test
+}  // namespace pmbc::app

@@ -2,15 +2,16 @@
 // summary, the same seed gives the same bytes, replay on a thesis run refits the run's own
 // model at every instant, and bad flags exit 2 with no file written.
 
+#include <gtest/gtest.h>
+
 #include <ostream>
 #include <string>
 #include <vector>
 
-#include <gtest/gtest.h>
+#include "test_util/test_util.hpp"
 
-#include "cli_test_util.hpp"
-
-namespace pmbc::app::cli_test {
+namespace pmbc::app {
+using namespace pmbc::test;  // the scratch folder and RunPmbc
 namespace {
 
 TEST(EstimatorStudyCli, MonteCarloIsSeededAndReproducible) {
@@ -147,4 +148,4 @@ INSTANTIATE_TEST_SUITE_P(
     [](const auto& info) { return info.param.name; });
 
 }  // namespace
-}  // namespace pmbc::app::cli_test
+}  // namespace pmbc::app

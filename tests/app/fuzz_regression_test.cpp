@@ -1,13 +1,13 @@
 // Every input kept in tests/fuzz/regressions/<target>/ (the seeds, and anything `make fuzz`
 // ever found) replayed through the fuzz targets' bodies: none may crash or throw an error its
 // input does not deserve.
+#include <gtest/gtest.h>
+
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <string>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "../fuzz/fuzz_targets.hpp"
 

@@ -1,25 +1,27 @@
 // `pmbc run --engine ida` and `pmbc replay --engine ida` through the binary: the counters and
 // the timing in the summary, the round trip, the IDA flags and their errors, and the failure
 // path (exit 1, the completed rows written atomically, a summary with status "failed").
+#include <gtest/gtest.h>
+
 #include <cmath>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
-#include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
-
-#include "cli_test_util.hpp"
+#include "test_util/test_util.hpp"
 
 namespace pmbc::app {
 namespace {
 
-using cli_test::Contains;
-using cli_test::ReadText;
-using cli_test::RunPmbc;
-using cli_test::ScratchDir;
-using cli_test::SplitLines;
+using test::Contains;
+using test::ReadText;
+using test::RunPmbc;
+using test::ScratchDir;
+using test::SplitLines;
 
-nlohmann::json ReadJson(const std::filesystem::path& p) { return nlohmann::json::parse(ReadText(p)); }
+nlohmann::json ReadJson(const std::filesystem::path& p) {
+  return nlohmann::json::parse(ReadText(p));
+}
 
 // The column `name` of a CSV, as numbers.
 std::vector<double> Column(const std::string& csv, const std::string& name) {
@@ -55,8 +57,11 @@ TEST(IdaCli, RunWritesTheIdaCountersAndTheTimingOnlyWhenAsked) {
   EXPECT_EQ(c["steps"], 299);
   EXPECT_EQ(c["ida_restarts"], 299);
   EXPECT_GT(c["ida_steps"].get<long long>(), 299);
-  for (const char* k : {"ida_residual_evals", "ida_jacobian_evals", "ida_nonlinear_iterations",
-                        "ida_nonlinear_conv_failures", "ida_error_test_failures"}) {
+  for (const char* k : {"ida_residual_evals",
+                        "ida_jacobian_evals",
+                        "ida_nonlinear_iterations",
+                        "ida_nonlinear_conv_failures",
+                        "ida_error_test_failures"}) {
     EXPECT_TRUE(c.contains(k)) << k;
   }
   EXPECT_FALSE(s.contains("plant_time_s"));
@@ -64,8 +69,9 @@ TEST(IdaCli, RunWritesTheIdaCountersAndTheTimingOnlyWhenAsked) {
   EXPECT_EQ(s["settings"]["ida"]["rtol"], 1e-7);
   EXPECT_EQ(s["settings"]["ida"]["ph_error_test"], true);
 
-  const auto t = RunPmbc(dir, "run --engine ida --duration 60 --summary t.json --timing "
-                              "--rtol 1e-6 --ida-ph-error-test off --ida-max-order 3");
+  const auto t = RunPmbc(dir,
+                         "run --engine ida --duration 60 --summary t.json --timing "
+                         "--rtol 1e-6 --ida-ph-error-test off --ida-max-order 3");
   ASSERT_EQ(t.exit_code, 0) << t.err;
   const nlohmann::json j = ReadJson(dir / "t.json");
   EXPECT_GT(j["plant_time_s"].get<double>(), 0.0);
@@ -83,7 +89,8 @@ TEST(IdaCli, AnIdaRunReplayedThroughTheIdaEngineGivesBackItsPhBitForBit) {
   // The same inputs, the same initial state, the same options: IDA is deterministic.
   ScratchDir dir;
   ASSERT_EQ(RunPmbc(dir, "run --engine ida --duration 100 --out run.csv --record-inputs in.csv")
-                .exit_code, 0);
+                .exit_code,
+            0);
   const auto r = RunPmbc(dir, "replay in.csv --engine ida --out st.csv --summary rs.json");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_TRUE(Contains(r.out, "IDA steps"));
@@ -105,8 +112,9 @@ TEST(IdaCli, AForcedFailureExitsOneWritingTheCompletedRowsAndAFailedSummary) {
   // 80 IDA steps per sample are enough before the 400 s upset and not at it (docs/cli.md):
   // the run stops there with IDA_TOO_MUCH_WORK.
   ScratchDir dir;
-  const auto r = RunPmbc(dir, "run --engine ida --duration 420 --ida-max-steps 80 --out run.csv "
-                              "--summary s.json --record-inputs in.csv");
+  const auto r = RunPmbc(dir,
+                         "run --engine ida --duration 420 --ida-max-steps 80 --out run.csv "
+                         "--summary s.json --record-inputs in.csv");
   EXPECT_EQ(r.exit_code, 1) << r.err;
   EXPECT_TRUE(Contains(r.err, "pmbc: failed: engine ida: IDASolve failed"));
   EXPECT_TRUE(Contains(r.err, "IDA_TOO_MUCH_WORK"));
@@ -117,12 +125,13 @@ TEST(IdaCli, AForcedFailureExitsOneWritingTheCompletedRowsAndAFailedSummary) {
   EXPECT_EQ(f["flag"], -1);
   EXPECT_EQ(f["call"], "IDASolve");
   const long long sample = f["sample"].get<long long>();
-  EXPECT_GE(sample, 1);       // some passes completed ...
-  EXPECT_LT(sample, 2099);    // ... and not all of them
+  EXPECT_GE(sample, 1);     // some passes completed ...
+  EXPECT_LT(sample, 2099);  // ... and not all of them
   const double t = f["time_s"].get<double>();
   EXPECT_GE(t, 0.2 * static_cast<double>(sample) - 1e-9);
   EXPECT_LT(t, 0.2 * static_cast<double>(sample + 1));
-  for (const char* p : {"influent", "midpoint", "effluent"}) EXPECT_TRUE(f["state"]["ph"][p].is_number()) << p;
+  for (const char* p : {"influent", "midpoint", "effluent"})
+    EXPECT_TRUE(f["state"]["ph"][p].is_number()) << p;
   EXPECT_TRUE(f["state"]["effluent"]["base"].is_number());
   EXPECT_EQ(s["passes"], sample);
   // Rows up to the last completed sample, in the run CSV and the inputs CSV.
@@ -132,9 +141,11 @@ TEST(IdaCli, AForcedFailureExitsOneWritingTheCompletedRowsAndAFailedSummary) {
   EXPECT_EQ(dir.WorkEntries(), (std::vector<std::string>{"in.csv", "run.csv", "s.json"}));
 
   // The same failure in a replay of the completed inputs plus one more run's worth.
-  ASSERT_EQ(RunPmbc(dir, "run --engine exact --duration 420 --record-inputs full.csv").exit_code, 0);
-  const auto p = RunPmbc(dir, "replay full.csv --engine ida --ida-max-steps 80 --out st.csv "
-                              "--summary rs.json");
+  ASSERT_EQ(RunPmbc(dir, "run --engine exact --duration 420 --record-inputs full.csv").exit_code,
+            0);
+  const auto p = RunPmbc(dir,
+                         "replay full.csv --engine ida --ida-max-steps 80 --out st.csv "
+                         "--summary rs.json");
   EXPECT_EQ(p.exit_code, 1) << p.err;
   const nlohmann::json rs = ReadJson(dir / "rs.json");
   EXPECT_EQ(rs["status"], "failed");

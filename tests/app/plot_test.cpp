@@ -1,19 +1,19 @@
 // pmbc plot: every figure kind writes an 800 x 500 PNG from a small run; bad arguments exit 2
 // and write nothing.
+#include <gtest/gtest.h>
+
 #include <cstdint>
 #include <string>
 #include <vector>
 
-#include <gtest/gtest.h>
-
-#include "cli_test_util.hpp"
+#include "test_util/test_util.hpp"
 
 namespace pmbc::app {
 namespace {
 
-using cli_test::Contains;
-using cli_test::RunPmbc;
-using cli_test::ScratchDir;
+using test::Contains;
+using test::RunPmbc;
+using test::ScratchDir;
 
 struct PngSize {
   std::uint32_t width = 0, height = 0;
@@ -22,7 +22,8 @@ struct PngSize {
 // Width and height from the IHDR chunk; zeros when the file is not a PNG.
 PngSize ReadPngSize(const std::string& bytes) {
   static const std::string kSignature = "\x89PNG\r\n\x1a\n";
-  if (bytes.size() < 24 || bytes.compare(0, 8, kSignature) != 0 || bytes.compare(12, 4, "IHDR") != 0) {
+  if (bytes.size() < 24 || bytes.compare(0, 8, kSignature) != 0 ||
+      bytes.compare(12, 4, "IHDR") != 0) {
     return {};
   }
   auto be32 = [&bytes](std::size_t at) {
@@ -40,15 +41,18 @@ class PlotKinds : public ::testing::Test {
     dir_ = new ScratchDir;
     const std::string scenarios = std::string(PMBC_SOURCE_DIR) + "/scenarios/";
     ASSERT_EQ(RunPmbc(*dir_, "run --duration 60 --out a.csv").exit_code, 0);
-    ASSERT_EQ(RunPmbc(*dir_, "run --duration 60 --seed 137 --split computed --out b.csv").exit_code, 0);
-    ASSERT_EQ(RunPmbc(*dir_, "run --duration 60 --scenario '" + scenarios + "blender.toml' --out c.csv")
-                  .exit_code,
+    ASSERT_EQ(RunPmbc(*dir_, "run --duration 60 --seed 137 --split computed --out b.csv").exit_code,
               0);
+    ASSERT_EQ(
+        RunPmbc(*dir_, "run --duration 60 --scenario '" + scenarios + "blender.toml' --out c.csv")
+            .exit_code,
+        0);
     // A tiny batch store with the results table that --kind box reads.
     const std::string db = (*dir_ / "r.sqlite").string();
     const std::string py =
         "/usr/bin/python3 -c \"import sqlite3; c = sqlite3.connect('" + db +
-        "'); c.execute('CREATE TABLE results (case_id TEXT, status TEXT, \\\"split.fixed\\\" REAL, iae "
+        "'); c.execute('CREATE TABLE results (case_id TEXT, status TEXT, \\\"split.fixed\\\" REAL, "
+        "iae "
         "REAL)'); c.executemany('INSERT INTO results VALUES (?,?,?,?)', [('a','ok',0.6,500.0),"
         "('b','ok',0.6,520.0),('c','ok',0.75,480.0),('d','ok',0.75,470.0)]); c.commit()\"";
     ASSERT_EQ(std::system(py.c_str()), 0);
@@ -75,7 +79,7 @@ TEST_F(PlotKinds, EachKindWritesAnEightHundredByFiveHundredPng) {
     const std::string out = kind + ".png";
     const auto r = RunPmbc(*dir_, "plot " + inputs + " --kind " + kind + " --out " + out);
     ASSERT_EQ(r.exit_code, 0) << r.err;
-    const std::string bytes = cli_test::ReadText(*dir_ / out);
+    const std::string bytes = test::ReadText(*dir_ / out);
     EXPECT_GT(bytes.size(), 5000u);
     const PngSize size = ReadPngSize(bytes);
     EXPECT_EQ(size.width, 800u);
@@ -86,7 +90,7 @@ TEST_F(PlotKinds, EachKindWritesAnEightHundredByFiveHundredPng) {
 TEST_F(PlotKinds, DefaultKindIsTheEffluent) {
   const auto r = RunPmbc(*dir_, "plot a.csv --out default.png");
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_EQ(ReadPngSize(cli_test::ReadText(*dir_ / "default.png")).width, 800u);
+  EXPECT_EQ(ReadPngSize(test::ReadText(*dir_ / "default.png")).width, 800u);
 }
 
 TEST(PlotErrors, BadArgumentsExitTwoAndWriteNothing) {

@@ -1,5 +1,7 @@
 // `pmbc run --record-inputs` and `pmbc replay`, through the binary: the round trip, the
 // states CSV's shape, and every bad input (exit 2, a message naming the place, no file).
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
@@ -8,16 +10,15 @@
 #include <string>
 #include <vector>
 
-#include <gtest/gtest.h>
+#include "test_util/test_util.hpp"
 
-#include "cli_test_util.hpp"
-
-namespace pmbc::app::cli_test {
+namespace pmbc::app {
+using namespace pmbc::test;  // the scratch folder and RunPmbc
 namespace {
 
 namespace fs = std::filesystem;
 
-// A fresh scratch folder per test (cli_test_util.hpp), removed at the end.
+// A fresh scratch folder per test (test_util/test_util.hpp), removed at the end.
 class ReplayCli : public ::testing::Test {
  protected:
   std::string Path(const std::string& name) const { return (dir_ / name).string(); }
@@ -50,11 +51,11 @@ double MaxColumnDiff(const CsvText& a, const CsvText& b, const std::string& col)
 constexpr double kRoundTripPhTol = 1e-12;
 
 TEST_F(ReplayCli, ExactRunReplayedThroughTheExactEngineGivesBackItsPh) {
-  ASSERT_EQ(Pmbc("run --engine exact --out " + Path("run.csv") + " --record-inputs " +
-                 Path("in.csv")),
-            0)
+  ASSERT_EQ(
+      Pmbc("run --engine exact --out " + Path("run.csv") + " --record-inputs " + Path("in.csv")), 0)
       << err_;
-  ASSERT_EQ(Pmbc("replay " + Path("in.csv") + " --engine exact --out " + Path("st.csv")), 0) << err_;
+  ASSERT_EQ(Pmbc("replay " + Path("in.csv") + " --engine exact --out " + Path("st.csv")), 0)
+      << err_;
   const CsvText run = ReadCsvText(Path("run.csv"));
   const CsvText st = ReadCsvText(Path("st.csv"));
   ASSERT_EQ(run.rows.size(), 8999u);
@@ -85,12 +86,23 @@ TEST_F(ReplayCli, ThesisRunReplayedThroughTheThesisEngineGivesBackItsPh) {
 
 TEST_F(ReplayCli, StatesCsvHasTheRunCsvsTimeAndColumnNamesAndNoInitialRow) {
   ASSERT_EQ(Pmbc("run --duration 10 --record-inputs " + Path("in.csv")), 0) << err_;
-  ASSERT_EQ(Pmbc("replay " + Path("in.csv") + " --engine exact --out " + Path("st.csv")), 0) << err_;
+  ASSERT_EQ(Pmbc("replay " + Path("in.csv") + " --engine exact --out " + Path("st.csv")), 0)
+      << err_;
   const CsvText st = ReadCsvText(Path("st.csv"));
-  const std::vector<std::string> expected = {
-      "time_s",         "ph_in",         "ph_mid",        "ph_out",         "weak_acid_mid",
-      "strong_acid_mid", "salt_mid",     "base_mid",      "t_mid_k",        "weak_acid_out",
-      "strong_acid_out", "salt_out",     "base_out",      "t_out_k"};
+  const std::vector<std::string> expected = {"time_s",
+                                             "ph_in",
+                                             "ph_mid",
+                                             "ph_out",
+                                             "weak_acid_mid",
+                                             "strong_acid_mid",
+                                             "salt_mid",
+                                             "base_mid",
+                                             "t_mid_k",
+                                             "weak_acid_out",
+                                             "strong_acid_out",
+                                             "salt_out",
+                                             "base_out",
+                                             "t_out_k"};
   EXPECT_EQ(st.header, expected);
   ASSERT_EQ(st.rows.size(), 49u);  // round(10 / 0.2) - 1 passes
   EXPECT_EQ(st.rows.front()[0], "0");
@@ -104,8 +116,8 @@ TEST_F(ReplayCli, EveryScenarioRunsAndReplaysWithTheExactEngine) {
                    " --record-inputs " + Path(s + "_in.csv")),
               0)
         << s << ": " << err_;
-    ASSERT_EQ(Pmbc("replay " + Path(s + "_in.csv") + " --engine exact --out " + Path(s + "_st.csv")),
-              0)
+    ASSERT_EQ(
+        Pmbc("replay " + Path(s + "_in.csv") + " --engine exact --out " + Path(s + "_st.csv")), 0)
         << s << ": " << err_;
     const CsvText run = ReadCsvText(Path(s + ".csv"));
     const CsvText st = ReadCsvText(Path(s + "_st.csv"));
@@ -116,14 +128,16 @@ TEST_F(ReplayCli, EveryScenarioRunsAndReplaysWithTheExactEngine) {
 
 TEST_F(ReplayCli, SubstepsBringTheThesisEngineCloserToTheExactEngine) {
   ASSERT_EQ(Pmbc("run --duration 300 --record-inputs " + Path("in.csv")), 0) << err_;
-  ASSERT_EQ(Pmbc("replay " + Path("in.csv") + " --engine exact --out " + Path("ex.csv")), 0) << err_;
-  ASSERT_EQ(Pmbc("replay " + Path("in.csv") + " --engine thesis --out " + Path("t1.csv")), 0) << err_;
+  ASSERT_EQ(Pmbc("replay " + Path("in.csv") + " --engine exact --out " + Path("ex.csv")), 0)
+      << err_;
+  ASSERT_EQ(Pmbc("replay " + Path("in.csv") + " --engine thesis --out " + Path("t1.csv")), 0)
+      << err_;
   ASSERT_EQ(Pmbc("replay " + Path("in.csv") + " --engine thesis --substeps 100 --out " +
                  Path("t100.csv")),
             0)
       << err_;
   const CsvText ex = ReadCsvText(Path("ex.csv")), t1 = ReadCsvText(Path("t1.csv")),
-            t100 = ReadCsvText(Path("t100.csv"));
+                t100 = ReadCsvText(Path("t100.csv"));
   // First order: 100 substeps cut the invariants' error about 100-fold; at least 30.
   constexpr double kMinImprovement = 30.0;
   for (const char* col : {"weak_acid_out", "base_out", "base_mid"}) {
@@ -141,8 +155,10 @@ constexpr const char* kRow1 = "0.2,2,0.666,0.444,0.05,0.0055,0.005,5000,298\n";
 
 TEST_F(ReplayCli, AMinimalHandWrittenFileReplaysWithTheThesisPlant) {
   // The CSV dialect of docs/cli.md: spaces around cells, CRLF and blank lines are taken.
-  Write("in.csv", std::string(kHeader) + kRow0 + "\n" + " 0.2, 2,0.666,0.444,0.05,0.0055,0.005,5000,298\r\n");
-  ASSERT_EQ(Pmbc("replay " + Path("in.csv") + " --engine exact --out " + Path("st.csv")), 0) << err_;
+  Write("in.csv",
+        std::string(kHeader) + kRow0 + "\n" + " 0.2, 2,0.666,0.444,0.05,0.0055,0.005,5000,298\r\n");
+  ASSERT_EQ(Pmbc("replay " + Path("in.csv") + " --engine exact --out " + Path("st.csv")), 0)
+      << err_;
   EXPECT_EQ(ReadCsvText(Path("st.csv")).rows.size(), 2u);
 }
 
@@ -155,27 +171,40 @@ struct BadCase {
 TEST_F(ReplayCli, EveryBadInputsFileExitsTwoNamingTheLineAndColumnAndWritesNothing) {
   const std::vector<BadCase> cases = {
       {"empty", "", "in.csv: the file is empty"},
-      {"unknown column", "time_s,af_lmp\n", "in.csv line 1, column 'af_lmp': unknown column (cell 2 of the header)"},
-      {"missing column", "time_s,af_lpm\n0,2\n", "in.csv line 1, column 'bf1_lpm': missing from the header"},
+      {"unknown column",
+       "time_s,af_lmp\n",
+       "in.csv line 1, column 'af_lmp': unknown column (cell 2 of the header)"},
+      {"missing column",
+       "time_s,af_lpm\n0,2\n",
+       "in.csv line 1, column 'bf1_lpm': missing from the header"},
       {"no rows", kHeader, "in.csv line 2: no data rows"},
-      {"bad number", std::string(kHeader) + kRow0 + "0.2,2,0.666,x,0.05,0.0055,0.005,5000,298\n",
+      {"bad number",
+       std::string(kHeader) + kRow0 + "0.2,2,0.666,x,0.05,0.0055,0.005,5000,298\n",
        "in.csv line 3, column 'bf2_lpm': \"x\" is not a number"},
-      {"nan", std::string(kHeader) + "0,2,0.666,0.444,nan,0.0055,0.005,5000,298\n",
+      {"nan",
+       std::string(kHeader) + "0,2,0.666,0.444,nan,0.0055,0.005,5000,298\n",
        "in.csv line 2, column 'weak_acid_in': \"nan\" is not a finite number"},
-      {"negative flow", std::string(kHeader) + "0,-2,0.666,0.444,0.05,0.0055,0.005,5000,298\n",
+      {"negative flow",
+       std::string(kHeader) + "0,-2,0.666,0.444,0.05,0.0055,0.005,5000,298\n",
        "in.csv line 2, column 'af_lpm': -2 L/min must be >= 0"},
-      {"field count", std::string(kHeader) + "0,2,0.666\n", "in.csv line 2, column 'bf2_lpm': missing cell; the row has 3 cells"},
-      {"time gap", std::string(kHeader) + kRow0 + "0.4,2,0.666,0.444,0.05,0.0055,0.005,5000,298\n",
+      {"field count",
+       std::string(kHeader) + "0,2,0.666\n",
+       "in.csv line 2, column 'bf2_lpm': missing cell; the row has 3 cells"},
+      {"time gap",
+       std::string(kHeader) + kRow0 + "0.4,2,0.666,0.444,0.05,0.0055,0.005,5000,298\n",
        "in.csv line 3, column 'time_s': 0.4 s is not the first row's time plus 1 x dt_s"},
       {"plant changes",
        "time_s,af_lpm,bf1_lpm,bf2_lpm,weak_acid_in,strong_acid_in,salt_in,dg_in,t_in_k,"
        "mixer_volume_l\n0,2,0.666,0.444,0.05,0.0055,0.005,5000,298,0.02\n"
        "0.2,2,0.666,0.444,0.05,0.0055,0.005,5000,298,0.0221\n",
        "in.csv line 3, column 'mixer_volume_l': 0.0221 differs from the first row's 0.02"},
-      {"blender flag", std::string(kHeader).replace(std::string(kHeader).size() - 1, 1, ",blender\n") +
-                           "0,2,0.666,0.444,0.05,0.0055,0.005,5000,298,2\n",
+      {"blender flag",
+       std::string(kHeader).replace(std::string(kHeader).size() - 1, 1, ",blender\n") +
+           "0,2,0.666,0.444,0.05,0.0055,0.005,5000,298,2\n",
        "in.csv line 2, column 'blender': 2 must be 0 (no blender) or 1"},
-      {"repeated column", "time_s,af_lpm,time_s\n", "in.csv line 1, column 'time_s': the name appears twice"},
+      {"repeated column",
+       "time_s,af_lpm,time_s\n",
+       "in.csv line 1, column 'time_s': the name appears twice"},
   };
   for (const BadCase& c : cases) {
     Write("in.csv", c.text);
@@ -211,4 +240,4 @@ TEST_F(ReplayCli, BadFlagsAndPathsExitTwoAndWriteNothing) {
 }
 
 }  // namespace
-}  // namespace pmbc::app::cli_test
+}  // namespace pmbc::app

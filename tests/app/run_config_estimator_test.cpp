@@ -1,13 +1,14 @@
 // The estimator flags of `pmbc run`: parsing into SupervisorOptions, input errors (exit 2),
 // and the summary's fit counts.
-#include <cstdlib>
-#include <string>
-
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <cstdlib>
+#include <string>
+
 #include "cli_error.hpp"
 #include "run_config.hpp"
+#include "scenario/run_summary.hpp"
 
 namespace pmbc::app {
 namespace {
@@ -58,17 +59,22 @@ TEST(RunConfigEstimator, CeresDefaultsAreTheEstimatorOptionsDefaults) {
 }
 
 TEST(RunConfigEstimator, BadValuesAreInputErrors) {
-  EXPECT_THROW(MakeRunSetup(Flags({{"--estimator", "kalman"}})), InputError);
-  EXPECT_THROW(MakeRunSetup(Flags({{"--estimator", "ceres"}, {"--residual", "pH"}})), InputError);
-  EXPECT_THROW(MakeRunSetup(Flags({{"--estimator", "ceres"}, {"--loss", "l1"}})), InputError);
-  EXPECT_THROW(MakeRunSetup(Flags({{"--estimator", "ceres"}, {"--loss-scale", "0"}})), InputError);
-  EXPECT_THROW(MakeRunSetup(Flags({{"--estimator", "ceres"}, {"--ph-sd", "-0.1"}})), InputError);
-  EXPECT_THROW(MakeRunSetup(Flags({{"--estimator", "ceres"}, {"--ceres-start", "warm"}})), InputError);
+  EXPECT_THROW(MakeRunSetup(Flags({{"--estimator", "kalman"}})), io::InputError);
+  EXPECT_THROW(MakeRunSetup(Flags({{"--estimator", "ceres"}, {"--residual", "pH"}})),
+               io::InputError);
+  EXPECT_THROW(MakeRunSetup(Flags({{"--estimator", "ceres"}, {"--loss", "l1"}})), io::InputError);
+  EXPECT_THROW(MakeRunSetup(Flags({{"--estimator", "ceres"}, {"--loss-scale", "0"}})),
+               io::InputError);
+  EXPECT_THROW(MakeRunSetup(Flags({{"--estimator", "ceres"}, {"--ph-sd", "-0.1"}})),
+               io::InputError);
+  EXPECT_THROW(MakeRunSetup(Flags({{"--estimator", "ceres"}, {"--ceres-start", "warm"}})),
+               io::InputError);
 }
 
 TEST(RunConfigEstimator, CeresFlagsWithTheThesisEstimatorAreInputErrors) {
-  EXPECT_THROW(MakeRunSetup(Flags({{"--residual", "ph"}})), InputError);  // estimator stays thesis
-  EXPECT_THROW(MakeRunSetup(Flags({{"--ph-sd", "0.1"}})), InputError);
+  EXPECT_THROW(MakeRunSetup(Flags({{"--residual", "ph"}})),
+               io::InputError);  // estimator stays thesis
+  EXPECT_THROW(MakeRunSetup(Flags({{"--ph-sd", "0.1"}})), io::InputError);
 }
 
 TEST(RunConfigEstimator, SummaryCountsFitsByOutcome) {
@@ -76,7 +82,7 @@ TEST(RunConfigEstimator, SummaryCountsFitsByOutcome) {
   const RunSetup s = MakeRunSetup(c);
   control::ClosedLoopSummary sum;
   sum.fits = {.converged = 7, .on_bound = 2, .rank_deficient = 1, .failed = 3, .kept_previous = 6};
-  const nlohmann::ordered_json j = SummaryJson(c, s, sum);
+  const nlohmann::ordered_json j = scenario::SummaryJson(c.scenario, s.scenario, sum);
   EXPECT_EQ(j["estimator"], "ceres");
   EXPECT_EQ(j["fits"]["total"], 13);
   EXPECT_EQ(j["fits"]["converged"], 7);

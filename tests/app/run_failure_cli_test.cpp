@@ -9,17 +9,17 @@
 #include <string>
 #include <vector>
 
-#include "cli_test_util.hpp"
+#include "test_util/test_util.hpp"
 
 namespace pmbc::app {
 namespace {
 
 namespace fs = std::filesystem;
-using cli_test::Contains;
-using cli_test::ReadText;
-using cli_test::RunPmbc;
-using cli_test::ScratchDir;
-using cli_test::SplitLines;
+using test::Contains;
+using test::ReadText;
+using test::RunPmbc;
+using test::ScratchDir;
+using test::SplitLines;
 
 nlohmann::json ReadJson(const fs::path& p) { return nlohmann::json::parse(ReadText(p)); }
 

@@ -1,6 +1,8 @@
 // The closed loop with the Ceres estimator: the section 6.2 story over the thesis's seeds,
 // the fit counts, the previous model kept on a failed fit, and agreement with AdaptPar on
 // the data the controller really fits.
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -9,12 +11,10 @@
 #include <string>
 #include <vector>
 
-#include <gtest/gtest.h>
-
+#include "closed_loop_test_util.hpp"
 #include "control/closed_loop.hpp"
 #include "estimation/estimator_ceres.hpp"
 #include "estimation/estimator_thesis.hpp"
-#include "closed_loop_test_util.hpp"
 #include "model/random.hpp"
 
 namespace pmbc::control {

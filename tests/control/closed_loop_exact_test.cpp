@@ -2,12 +2,12 @@
 // the thesis engine, only the mixers differ. Engines are compared here by summary measures
 // only: in a closed loop one unit in the last place can flip a trigger and send two runs
 // apart, so pointwise comparisons belong to replayed inputs (tests/model/replay_test.cpp).
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <cstdint>
 #include <iostream>
 #include <string>
-
-#include <gtest/gtest.h>
 
 #include "closed_loop_test_util.hpp"
 #include "control/closed_loop.hpp"
@@ -65,8 +65,10 @@ TEST(ExactClosedLoop, EveryScenarioRunsToTheEnd) {
   ramp.influent = model::RampSchedule();
   blender.plant.blender = true;
   computed.controller.split.mode = SplitMode::kComputed;
-  for (const Case& c : {Case{"regulatory", regulatory}, Case{"ramp", ramp},
-                        Case{"step + blender", blender}, Case{"step, computed split", computed}}) {
+  for (const Case& c : {Case{"regulatory", regulatory},
+                        Case{"ramp", ramp},
+                        Case{"step + blender", blender},
+                        Case{"step, computed split", computed}}) {
     const ClosedLoopSummary s = RunSummary(747, model::EngineKind::kExact, c.options);
     std::cout << "exact engine, " << c.name << ", seed 747: IAE " << s.iae << "\n";
     EXPECT_EQ(s.passes, 8999) << c.name;

@@ -2,12 +2,12 @@
 // instruments, controller and random draws as the other engines. Compared by summary
 // measures only (a trigger flipped by one unit in the last place sends two closed loops
 // apart; pointwise comparisons are in tests/model/ida_engine_test.cpp, on replayed inputs).
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <cstdint>
 #include <iostream>
 #include <string>
-
-#include <gtest/gtest.h>
 
 #include "closed_loop_test_util.hpp"
 #include "control/closed_loop.hpp"
@@ -58,9 +58,12 @@ TEST(IdaClosedLoop, EveryScenarioRunsToTheEnd) {
   pi.controller_kind = ControllerKind::kPi;
   setpoint5.controller.setpoint_ph = 5.0;
   setpoint5.pi.setpoint_ph = 5.0;
-  for (const Case& c : {Case{"regulatory", regulatory}, Case{"ramp", ramp},
-                        Case{"step + blender", blender}, Case{"step, computed split", computed},
-                        Case{"step, PI", pi}, Case{"step, set point 5", setpoint5}}) {
+  for (const Case& c : {Case{"regulatory", regulatory},
+                        Case{"ramp", ramp},
+                        Case{"step + blender", blender},
+                        Case{"step, computed split", computed},
+                        Case{"step, PI", pi},
+                        Case{"step, set point 5", setpoint5}}) {
     const ClosedLoopSummary s = RunSummary(747, model::EngineKind::kIda, c.options);
     std::cout << "ida engine, " << c.name << ", seed 747: IAE " << s.iae << "\n";
     EXPECT_EQ(s.passes, 8999) << c.name;

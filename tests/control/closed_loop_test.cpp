@@ -2,14 +2,14 @@
 // and the level of Table 6.4, over the thesis's seeds.
 #include "control/closed_loop.hpp"
 
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <bit>
 #include <cmath>
 #include <cstdint>
 #include <optional>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "closed_loop_test_util.hpp"
 #include "model/random.hpp"
@@ -73,8 +73,16 @@ TEST(ClosedLoop, SameSeedGivesBitIdenticalRuns) {
   for (auto* out : {&a, &b}) {
     model::QBasicRandom rng(747.0);
     RunClosedLoop({}, rng, [out](const PassRecord& r) {
-      for (double v : {r.ph[0], r.ph[1], r.ph[2], r.ph_measured[2], r.base_flow_lpm, r.split,
-                       r.af_fict, r.dg_fict, r.iae, r.sv}) {
+      for (double v : {r.ph[0],
+                       r.ph[1],
+                       r.ph[2],
+                       r.ph_measured[2],
+                       r.base_flow_lpm,
+                       r.split,
+                       r.af_fict,
+                       r.dg_fict,
+                       r.iae,
+                       r.sv}) {
         out->push_back(std::bit_cast<std::uint64_t>(v));
       }
     });
@@ -97,8 +105,8 @@ TEST(ClosedLoop, ComputedSplitRunsToTheEndWithFiniteValues) {
       split_min = std::min(split_min, r.split);
       split_max = std::max(split_max, r.split);
     });
-    std::cout << "computed split, seed " << seed << ": IAE " << s.iae << ", split "
-              << split_min << " to " << split_max << "\n";
+    std::cout << "computed split, seed " << seed << ": IAE " << s.iae << ", split " << split_min
+              << " to " << split_max << "\n";
     EXPECT_EQ(rows, 8999);
     EXPECT_TRUE(finite) << "seed " << seed;
     EXPECT_GE(split_min, 0.6);  // the filtered split stays inside the clip [0.6, 0.8]

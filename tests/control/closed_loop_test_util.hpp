@@ -46,7 +46,7 @@ inline ClosedLoopSummary RunSummary(std::int64_t seed,
 //! The first time in [from, before) at which the true effluent enters 7 +- 0.5 and stays
 //! there for 30 s; nullopt if none.
 inline std::optional<double> RegainedAt(const Trace& t, double from, double before) {
-  constexpr double kBand = 0.5;    // [pH] section 6.2's "control is regained"
+  constexpr double kBand = 0.5;  // [pH] section 6.2's "control is regained"
   constexpr double kHold_s = 30.0;
   for (std::size_t i = 0; i < t.time.size(); ++i) {
     if (t.time[i] < from || t.time[i] >= before) continue;

@@ -2,6 +2,8 @@
 // their ranges) run to the end on the exact and ida engines and on the thesis engine with the
 // robust equilibrium, with the charge balance held at every sample; the thesis Newton may fail
 // on random compositions, but it reports it and never hangs.
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -9,8 +11,6 @@
 #include <iostream>
 #include <string>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "control/closed_loop.hpp"
 #include "model/equilibrium.hpp"
@@ -36,8 +36,9 @@ ClosedLoopOptions RandomScenario(std::uint64_t seed) {
   model::Pcg64Random r(seed, 99);
   ClosedLoopOptions o;
   const double u = r.Uniform();
-  o.influent = u < 1.0 / 3 ? model::RegulatorySchedule() : u < 2.0 / 3 ? model::StepSchedule()
-                                                                       : model::RampSchedule();
+  o.influent = u < 1.0 / 3   ? model::RegulatorySchedule()
+               : u < 2.0 / 3 ? model::StepSchedule()
+                             : model::RampSchedule();
   for (auto& level : o.influent.levels) level = RandomLevel(r);
   o.influent.step_times_s = {100.0, 200.0};
   o.influent.ramp_start_s = 10.0;
@@ -130,8 +131,8 @@ TEST(Properties, RandomScenariosRunToTheEndOnTheIdaEngineWithTheChargeBalanceHel
   // IDA costs about 30 times the exact engine: half the scenarios, of 150 s each (750 passes).
   double worst = 0.0;
   for (int k = 0; k < kScenarios; k += 2) {
-    worst = std::max(worst, CheckRandomScenario(k, model::EngineKind::kIda, {}, 150.0,
-                                                kIdaBalanceRelTol));
+    worst = std::max(worst,
+                     CheckRandomScenario(k, model::EngineKind::kIda, {}, 150.0, kIdaBalanceRelTol));
   }
   std::cout << "ida: largest |F| / scale over " << kScenarios / 2 << " random scenarios: " << worst
             << "\n";

@@ -2,16 +2,16 @@
 // the thesis's residual, standard errors against a Monte Carlo spread, every outcome.
 #include "estimation/estimator_ceres.hpp"
 
+#include <ceres/jet.h>
+#include <gtest/gtest.h>
+
+#include <Eigen/Core>
+#include <Eigen/LU>
 #include <cmath>
 #include <cstdint>
 #include <iostream>
 #include <numbers>
 #include <vector>
-
-#include <Eigen/Core>
-#include <Eigen/LU>
-#include <ceres/jet.h>
-#include <gtest/gtest.h>
 
 #include "estimation/estimator_thesis.hpp"
 #include "estimation/fictitious_acid.hpp"

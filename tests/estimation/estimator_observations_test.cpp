@@ -2,10 +2,10 @@
 // the same fit as Estimate on the controller's three readings, exact recovery from readings
 // at several temperatures, and the profile's anchor at the full fit.
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "estimation/estimator_ceres.hpp"
 #include "estimation/fictitious_acid.hpp"

@@ -4,12 +4,14 @@
 // coverage near 95 % where the model is right, and the replay's pieces.
 #include "estimation/estimator_study.hpp"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <ostream>
 #include <vector>
 
-#include <gtest/gtest.h>
-
+#include "estimation/estimator_monte_carlo.hpp"
+#include "estimation/estimator_replay.hpp"
 #include "estimation/fictitious_acid.hpp"
 #include "model/random.hpp"
 
@@ -34,7 +36,7 @@ OperatingPoint ModelRightPoint() {
 TEST(Summarize, GivesTheTextbookFormulasOnASmallSample) {
   constexpr double kTol = 1e-14;  // a few roundings of numbers of order 1
   const std::vector<double> x = {1.0, 2.0, 3.0, 4.0, 5.0};
-  const SampleStats s = Summarize(x, 2.0);
+  const EstimatorAccuracy s = Summarize(x, 2.0);
   EXPECT_EQ(s.n, 5);
   EXPECT_NEAR(s.mean, 3.0, kTol);
   EXPECT_NEAR(s.bias, 1.0, kTol);
@@ -57,7 +59,7 @@ TEST(Summarize, SdMcseIsSdOverSqrt2nForGaussianSamples) {
       {.kind = NoiseKind::kBoxMuller, .readings = ReadingKind::kRaw, .meter_sd = 1.0}, rng);
   std::vector<double> x(kN);
   for (double& v : x) v = noise.Next();
-  const SampleStats s = Summarize(x, 0.0);
+  const EstimatorAccuracy s = Summarize(x, 0.0);
   EXPECT_NEAR(s.sd_mcse, s.sd / std::sqrt(2.0 * kN), kRelTol * s.sd / std::sqrt(2.0 * kN));
 }
 
@@ -90,7 +92,7 @@ TEST_P(Noise, DrawsHaveTheNominalSd) {
   ReadingNoise noise(o, rng);
   std::vector<double> x(kN);
   for (double& v : x) v = noise.Next();
-  const SampleStats s = Summarize(x, 0.0);
+  const EstimatorAccuracy s = Summarize(x, 0.0);
   EXPECT_NEAR(s.sd, c.sd_factor * ReadingSd(o), kRelTol * ReadingSd(o));
   EXPECT_NEAR(s.mean, 0.0, 4.0 * s.bias_mcse);
 }

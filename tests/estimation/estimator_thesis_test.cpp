@@ -1,10 +1,10 @@
 // AdaptPar, the thesis's parameter identification.
 #include "estimation/estimator_thesis.hpp"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <iostream>
-
-#include <gtest/gtest.h>
 
 #include "estimation/fictitious_acid.hpp"
 
@@ -12,8 +12,8 @@ namespace pmbc::estimation {
 namespace {
 
 // Noise-free readings of a wastewater that is exactly a fictitious acid (Af, dGf).
-ThesisEstimatorData ConsistentData(const FictitiousAcid& truth, double af_lpm, double bf_lpm,
-                                   double split, double t_k) {
+ThesisEstimatorData ConsistentData(
+    const FictitiousAcid& truth, double af_lpm, double bf_lpm, double split, double t_k) {
   ThesisEstimatorData d;
   d.wastewater_flow_lpm = af_lpm;
   d.base_flow_lpm = bf_lpm;
@@ -21,7 +21,8 @@ ThesisEstimatorData ConsistentData(const FictitiousAcid& truth, double af_lpm, d
   d.influent_temperature_k = t_k;
   d.effluent_temperature_k = t_k;
   const auto diluted = DilutedAf(truth.af, af_lpm, bf_lpm, split);
-  d.base = {0.0, 0.1 * split * bf_lpm / (af_lpm + split * bf_lpm), 0.1 * bf_lpm / (af_lpm + bf_lpm)};
+  d.base = {
+      0.0, 0.1 * split * bf_lpm / (af_lpm + split * bf_lpm), 0.1 * bf_lpm / (af_lpm + bf_lpm)};
   for (int j = 0; j < kNumPoints; ++j) {
     d.ph[j] = ModelPh({.af = diluted[j], .dgf = truth.dgf}, d.base[j], t_k);
   }
@@ -33,9 +34,10 @@ TEST(AdaptPar, RecoversAnExactFictitiousAcidFromTheListingsStart) {
   const ThesisEstimatorData d = ConsistentData(truth, 2.0, 0.9, 0.6, 298.0);
   const ThesisEstimatorResult r = AdaptPar(FictitiousAcid{}, d);
   ASSERT_TRUE(r.converged);
-  constexpr double kAfRelTol = 1e-8;   // exact data: only rounding remains
-  constexpr double kDgAbsTol = 1e-4;   // [cal/mol]
-  std::cout << "AdaptPar: " << r.iterations << " iterations, Af " << r.acid.af << ", dGf " << r.acid.dgf << ", effluent pH " << d.ph[2] << "\n";
+  constexpr double kAfRelTol = 1e-8;  // exact data: only rounding remains
+  constexpr double kDgAbsTol = 1e-4;  // [cal/mol]
+  std::cout << "AdaptPar: " << r.iterations << " iterations, Af " << r.acid.af << ", dGf "
+            << r.acid.dgf << ", effluent pH " << d.ph[2] << "\n";
   EXPECT_NEAR(r.acid.af / truth.af, 1.0, kAfRelTol);
   EXPECT_NEAR(r.acid.dgf, truth.dgf, kDgAbsTol);
   EXPECT_FALSE(r.exgrt_clamped);

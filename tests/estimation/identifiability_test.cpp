@@ -3,10 +3,10 @@
 // cells (reachable positions, the operating point solved for).
 #include "estimation/identifiability.hpp"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "estimation/estimator_study.hpp"
 #include "estimation/fictitious_acid.hpp"

@@ -10,10 +10,10 @@
 #include <stdexcept>
 #include <string>
 
-#include "cli_error.hpp"
-#include "csv.hpp"
+#include "io/csv.hpp"
+#include "io/input_error.hpp"
 #include "model/equilibrium.hpp"
-#include "scenario.hpp"
+#include "scenario/scenario.hpp"
 
 namespace pmbc::fuzz {
 
@@ -21,9 +21,9 @@ namespace pmbc::fuzz {
 inline void FuzzScenario(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
   try {
-    const app::Scenario s = app::ParseScenario(text, "fuzz.toml");
-    (void)app::ScenarioSettings(s);
-  } catch (const app::InputError&) {
+    const scenario::Scenario s = scenario::ParseScenario(text, "fuzz.toml");
+    (void)scenario::ScenarioSettings(s);
+  } catch (const io::InputError&) {
   }
 }
 
@@ -31,16 +31,16 @@ inline void FuzzScenario(const std::uint8_t* data, std::size_t size) {
 inline void FuzzCsv(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
   try {
-    const app::CsvTable t = app::ParseCsv(text, "fuzz.csv");
+    const io::CsvTable t = io::ParseCsv(text, "fuzz.csv");
     for (const auto& row : t.rows) {
       for (std::size_t c = 0; c < t.header.size(); ++c) {
         try {
           (void)t.Number(row, c);
-        } catch (const app::InputError&) {
+        } catch (const io::InputError&) {
         }
       }
     }
-  } catch (const app::InputError&) {
+  } catch (const io::InputError&) {
   }
 }
 

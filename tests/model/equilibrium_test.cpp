@@ -11,8 +11,8 @@
 #include <limits>
 #include <random>
 #include <sstream>
-#include <string>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "model/units.hpp"

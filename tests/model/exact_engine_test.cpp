@@ -3,14 +3,14 @@
 // of the thesis engine's explicit Euler to it. [docs/engines.md]
 #include "model/exact_engine.hpp"
 
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstddef>
 #include <stdexcept>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "model/exact_mixer.hpp"
 #include "model/mass_balance.hpp"
@@ -44,10 +44,17 @@ TEST(ExponentialConvolution, MatchesTheDistinctRatesFormulaOnBothSidesOfTheSerie
   // Rates at least 0.3/t apart, so the long double reference loses at most a factor
   // (1/0.3)^4 ~ 120 of its 5e-20 rounding; the series and the recursion lose a few bits.
   constexpr double kRelTol = 2e-15;
-  const std::vector<std::vector<double>> cases = {
-      {0.0, 0.5},           {2.2, 2.6},           {0.0, 2.2, 2.6},      {2.2, 2.6, 0.01},
-      {0.0, 2.2, 2.6, 4.0}, {0.0, 1.5, 3.0, 4.5, 6.0}, {1.0, 4.0, 9.0}, {0.0, 0.5, 0.99},
-      {0.0, 0.5, 1.01},     {0.0, 3.0, 10.0, 30.0}, {5.0, 7.0, 20.0, 50.0, 120.0}};
+  const std::vector<std::vector<double>> cases = {{0.0, 0.5},
+                                                  {2.2, 2.6},
+                                                  {0.0, 2.2, 2.6},
+                                                  {2.2, 2.6, 0.01},
+                                                  {0.0, 2.2, 2.6, 4.0},
+                                                  {0.0, 1.5, 3.0, 4.5, 6.0},
+                                                  {1.0, 4.0, 9.0},
+                                                  {0.0, 0.5, 0.99},
+                                                  {0.0, 0.5, 1.01},
+                                                  {0.0, 3.0, 10.0, 30.0},
+                                                  {5.0, 7.0, 20.0, 50.0, 120.0}};
   for (const auto& r : cases) {
     for (double t : {0.2, 1.0, 2.0}) {
       // Skip combinations whose rates are closer than 0.3/t (reference inaccurate).
@@ -135,11 +142,15 @@ double MaxRelDiff(const PlantState& a, const PlantState& b, bool blender, double
   const std::array<const MixerState*, 3> va = {&a.mixers[0], &a.mixers[1], &a.blender};
   const std::array<const MixerState*, 3> vb = {&b.mixers[0], &b.mixers[1], &b.blender};
   for (std::size_t i = 0; i < (blender ? 3u : 2u); ++i) {
-    const std::array<double, 5> x = {va[i]->composition.weak_acid, va[i]->composition.strong_acid,
-                                     va[i]->composition.salt, va[i]->composition.base,
+    const std::array<double, 5> x = {va[i]->composition.weak_acid,
+                                     va[i]->composition.strong_acid,
+                                     va[i]->composition.salt,
+                                     va[i]->composition.base,
                                      va[i]->temperature_k};
-    const std::array<double, 5> y = {vb[i]->composition.weak_acid, vb[i]->composition.strong_acid,
-                                     vb[i]->composition.salt, vb[i]->composition.base,
+    const std::array<double, 5> y = {vb[i]->composition.weak_acid,
+                                     vb[i]->composition.strong_acid,
+                                     vb[i]->composition.salt,
+                                     vb[i]->composition.base,
                                      vb[i]->temperature_k};
     for (std::size_t k = 0; k < 5; ++k) {
       const double scale = std::max({std::abs(x[k]), std::abs(y[k]), floor});
@@ -203,8 +214,8 @@ TEST(ExactMixerStep, ConvergesToTheSteadyStateTheMassBalancePredicts) {
       in.base_flow_2_lpm = f.bf2;
       PlantParams p;
       p.blender = blender;
-      const double tau_s = 60.0 * (blender ? p.blender_volume_l : p.mixer_volume_l) /
-                           (in.influent.flow_lpm + f.bf1);
+      const double tau_s =
+          60.0 * (blender ? p.blender_volume_l : p.mixer_volume_l) / (in.influent.flow_lpm + f.bf1);
       const double rel_tol = kUlpsPerPassRemembered * kEps * (1.0 + tau_s / p.dt_s);
       const int passes = static_cast<int>(std::ceil(kResidenceTimes * tau_s / p.dt_s));
       PlantState s = FarState();
@@ -334,8 +345,8 @@ TEST(PlantBalance, ThesisEulerLosesOnlyItsInterVesselTransferTerm) {
       const PlantState& after = engine.state();
       AddPass(b, in, p, before, after, outlet);
       const double f1 = (in.influent.flow_lpm + in.base_flow_1_lpm) * p.dt_s / 60.0;
-      const double f = (in.influent.flow_lpm + in.base_flow_1_lpm + in.base_flow_2_lpm) *
-                       p.dt_s / 60.0;
+      const double f =
+          (in.influent.flow_lpm + in.base_flow_1_lpm + in.base_flow_2_lpm) * p.dt_s / 60.0;
       auto add = [&](std::size_t q, double m1b, double m1a, double m2b, double m2a) {
         predicted[q] -= f1 * (m1b - m1a) + (blender ? f * (m2b - m2a) : 0.0);
       };
@@ -347,8 +358,11 @@ TEST(PlantBalance, ThesisEulerLosesOnlyItsInterVesselTransferTerm) {
       add(1, b1.strong_acid, a1.strong_acid, b2.strong_acid, a2.strong_acid);
       add(2, b1.salt, a1.salt, b2.salt, a2.salt);
       add(3, b1.base, a1.base, b2.base, a2.base);
-      add(4, after.mixers[0].temperature_k, before.mixers[0].temperature_k,
-          after.mixers[1].temperature_k, before.mixers[1].temperature_k);
+      add(4,
+          after.mixers[0].temperature_k,
+          before.mixers[0].temperature_k,
+          after.mixers[1].temperature_k,
+          before.mixers[1].temperature_k);
     }
     for (std::size_t q = 0; q < kConservedCount; ++q) {
       const auto c = static_cast<Conserved>(q);
@@ -370,8 +384,10 @@ double MaxInvariantError(const ReplayResult& euler, const ReplayResult& exact) {
   for (const ReplayPass& r : exact.passes) {
     for (const MixerState& m : r.state.mixers) {
       const Composition& c = m.composition;
-      scale = {std::max(scale[0], c.weak_acid), std::max(scale[1], c.strong_acid),
-               std::max(scale[2], c.salt), std::max(scale[3], c.base)};
+      scale = {std::max(scale[0], c.weak_acid),
+               std::max(scale[1], c.strong_acid),
+               std::max(scale[2], c.salt),
+               std::max(scale[3], c.base)};
     }
   }
   double worst = 0.0;
@@ -379,9 +395,11 @@ double MaxInvariantError(const ReplayResult& euler, const ReplayResult& exact) {
     for (std::size_t m = 0; m < 2; ++m) {
       const Composition& a = euler.passes[i].state.mixers[m].composition;
       const Composition& b = exact.passes[i].state.mixers[m].composition;
-      worst = std::max({worst, std::abs(a.weak_acid - b.weak_acid) / scale[0],
+      worst = std::max({worst,
+                        std::abs(a.weak_acid - b.weak_acid) / scale[0],
                         std::abs(a.strong_acid - b.strong_acid) / scale[1],
-                        std::abs(a.salt - b.salt) / scale[2], std::abs(a.base - b.base) / scale[3]});
+                        std::abs(a.salt - b.salt) / scale[2],
+                        std::abs(a.base - b.base) / scale[3]});
     }
   }
   return worst;
@@ -398,8 +416,8 @@ TEST(ThesisEngine, EulerSubstepsConvergeToTheExactEngineAtFirstOrder) {
   std::array<double, 3> err{};
   const std::array<int, 3> substeps = {10, 100, 1000};
   for (std::size_t k = 0; k < substeps.size(); ++k) {
-    const ReplayResult euler = Replay(inputs, EngineKind::kThesis, p, ListingInitialState(),
-                                      EulerSubsteps(substeps[k]));
+    const ReplayResult euler =
+        Replay(inputs, EngineKind::kThesis, p, ListingInitialState(), EulerSubsteps(substeps[k]));
     err[k] = MaxInvariantError(euler, exact);
   }
   for (std::size_t k = 0; k + 1 < err.size(); ++k) {
@@ -436,12 +454,12 @@ TEST(ExactEngine, PhAtEachPointIsTheRobustEquilibriumOfItsState) {
     const PlantState& s = engine.state();
     const double g = in.influent.dg_cal_per_mol;
     // The warm start changes at most the last bits of the converged pH.
-    EXPECT_NEAR(v.ph[1], SolveSpeciation(s.mixers[0].composition, g, s.mixers[0].temperature_k).ph,
-                1e-12);
-    EXPECT_NEAR(v.ph[2], SolveSpeciation(s.mixers[1].composition, g, s.mixers[1].temperature_k).ph,
-                1e-12);
-    EXPECT_NEAR(v.ph_blend, SolveSpeciation(s.blender.composition, g, s.blender.temperature_k).ph,
-                1e-12);
+    EXPECT_NEAR(
+        v.ph[1], SolveSpeciation(s.mixers[0].composition, g, s.mixers[0].temperature_k).ph, 1e-12);
+    EXPECT_NEAR(
+        v.ph[2], SolveSpeciation(s.mixers[1].composition, g, s.mixers[1].temperature_k).ph, 1e-12);
+    EXPECT_NEAR(
+        v.ph_blend, SolveSpeciation(s.blender.composition, g, s.blender.temperature_k).ph, 1e-12);
     EXPECT_EQ(v.temperature_k[0], in.influent.temperature_k);
   }
   EXPECT_EQ(engine.stats().steps, 50);
@@ -454,9 +472,9 @@ TEST(PlantEngine, ParsesAndMakesTheExactEngine) {
   EXPECT_EQ(ToString(EngineKind::kExact), "exact");
   EXPECT_EQ(MakeEngine(EngineKind::kExact, PlantParams{})->name(), "exact");
   EXPECT_THROW(ParseEngineKind("idas"), std::invalid_argument);
-  EXPECT_THROW(MakeEngine(EngineKind::kExact, PlantParams{}, ListingInitialState(),
-                          EulerSubsteps(10)),
-               std::invalid_argument);
+  EXPECT_THROW(
+      MakeEngine(EngineKind::kExact, PlantParams{}, ListingInitialState(), EulerSubsteps(10)),
+      std::invalid_argument);
 }
 
 }  // namespace

@@ -4,6 +4,8 @@
 // The measured figures are in docs/engines.md section 5 (build/benchmarks/accuracy_ida).
 #include "model/ida_engine.hpp"
 
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -13,8 +15,6 @@
 #include <stdexcept>
 #include <string>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "control/closed_loop.hpp"
 #include "model/exact_engine.hpp"
@@ -34,9 +34,8 @@ const std::vector<MixerInputs>& StepInputs(bool blender = false) {
   o.plant.blender = blender;
   QBasicRandom rng(747.0);
   std::vector<MixerInputs> v;
-  control::RunClosedLoop(o, rng, [&v](const control::PassRecord& r) {
-    v.push_back(control::MixerInputsOf(r));
-  });
+  control::RunClosedLoop(
+      o, rng, [&v](const control::PassRecord& r) { v.push_back(control::MixerInputsOf(r)); });
   return cache.emplace(blender, std::move(v)).first->second;
 }
 
@@ -73,7 +72,8 @@ Errors IdaErrors(const IdaOptions& o, bool blender = false) {
       e.max[k] = std::max(e.max[k], std::abs(r.passes[i].values.ph[k] - ex.passes[i].values.ph[k]));
     }
     if (blender) {
-      e.max[3] = std::max(e.max[3], std::abs(r.passes[i].values.ph_blend - ex.passes[i].values.ph_blend));
+      e.max[3] =
+          std::max(e.max[3], std::abs(r.passes[i].values.ph_blend - ex.passes[i].values.ph_blend));
     }
   }
   std::cout << "ida rtol " << o.rtol << (o.ph_in_error_test ? " pH in" : " pH out")
@@ -120,7 +120,8 @@ TEST(IdaEngine, MeetsTheIssuesEffluentAccuracyWithThePhInAndOutOfTheErrorTest) {
   EXPECT_LE(Cached(1e-10, true).max[2], kTightTol);
   // The influent (no dynamics) and the midpoint are reported too: the influent is only the
   // corrector's convergence of a constant, the midpoint is better buffered than the effluent.
-  for (const auto& [rtol, in] : {std::pair{1e-6, true}, std::pair{1e-10, false}, std::pair{1e-10, true}}) {
+  for (const auto& [rtol, in] :
+       {std::pair{1e-6, true}, std::pair{1e-10, false}, std::pair{1e-10, true}}) {
     EXPECT_LE(Cached(rtol, in).max[0], 1e-9) << rtol << in;
     EXPECT_LE(Cached(rtol, in).max[1], Cached(rtol, in).max[2]) << rtol << in;
   }
@@ -144,10 +145,10 @@ TEST(IdaEngine, CountersAccumulateAcrossRestarts) {
   const Errors& e = Cached(IdaOptions{}.rtol, true);
   const EngineStats& s = e.stats;
   EXPECT_EQ(s.steps, 8999);
-  EXPECT_EQ(s.ida_restarts, 8999);       // one IDAReInit per sample (restart scalar)
+  EXPECT_EQ(s.ida_restarts, 8999);  // one IDAReInit per sample (restart scalar)
   EXPECT_EQ(s.ida_calc_ic_calls, 0);
-  EXPECT_GT(s.ida_steps, 3 * 8999);      // several BDF steps per 0.2 s sample
-  EXPECT_GE(s.ida_jacobian_evals, 8999); // at least one setup after each restart
+  EXPECT_GT(s.ida_steps, 3 * 8999);       // several BDF steps per 0.2 s sample
+  EXPECT_GE(s.ida_jacobian_evals, 8999);  // at least one setup after each restart
   EXPECT_GE(s.ida_residual_evals, s.ida_nonlinear_iterations);
   EXPECT_GT(s.ida_error_test_failures, 0);
   EXPECT_EQ(s.ida_clamped_concentrations, 0);
@@ -195,7 +196,8 @@ TEST(IdaEngine, RestartsAreConsistentFromExtremeCompositions) {
   inputs[0].base_flow_1_lpm = 0.5;
   inputs[0].base_flow_2_lpm = 1.0;
   inputs[1] = inputs[0];
-  inputs[1].influent.composition = {.weak_acid = 0.0, .strong_acid = 0.0, .salt = 0.02, .base = 0.0};
+  inputs[1].influent.composition = {
+      .weak_acid = 0.0, .strong_acid = 0.0, .salt = 0.02, .base = 0.0};
   inputs[1].influent.dg_cal_per_mol = 9000.0;
   inputs[1].influent.temperature_k = 330.0;
   inputs[2] = inputs[1];
@@ -206,7 +208,8 @@ TEST(IdaEngine, RestartsAreConsistentFromExtremeCompositions) {
     ExactEngine exact(p, ExtremeState());
     std::vector<PointValues> ref;
     for (const MixerInputs& in : inputs) ref.push_back(exact.Step(in));
-    for (IdaRestart restart : {IdaRestart::kScalar, IdaRestart::kCalcIcSlope, IdaRestart::kCalcIc}) {
+    for (IdaRestart restart :
+         {IdaRestart::kScalar, IdaRestart::kCalcIcSlope, IdaRestart::kCalcIc}) {
       for (double guess : {0.0, 7.0, 1.0, 13.0}) {
         // IDACalcIC's Newton from pH 7 for the pH-1 stream (0.1 M strong acid) fails: there
         // the log ratio's slope is ~3e-4 per pH, the first step overshoots by ~1e4 pH units,
@@ -342,7 +345,8 @@ TEST(IdaOptions, DefaultsAreValidAndBadValuesAreNamed) {
   for (const char* f : {"ph-log-ratio", "ph-charge-balance", "x-delta"}) {
     EXPECT_EQ(ToString(ParseIdaFormulation(f)), f);
   }
-  for (const char* r : {"scalar", "calc-ic-slope", "calc-ic"}) EXPECT_EQ(ToString(ParseIdaRestart(r)), r);
+  for (const char* r : {"scalar", "calc-ic-slope", "calc-ic"})
+    EXPECT_EQ(ToString(ParseIdaRestart(r)), r);
   for (const char* s : {"curvature", "last", "ida"}) EXPECT_EQ(ToString(ParseIdaInitialStep(s)), s);
   EXPECT_THROW(ParseIdaRestart("calcic"), std::invalid_argument);
 }

@@ -4,14 +4,14 @@
 // [docs/engines.md section 5, IDA Eqs 1-7]
 #include "model/mixer_dae.hpp"
 
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <limits>
 #include <string>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "model/equilibrium.hpp"
 #include "model/exact_mixer.hpp"
@@ -40,8 +40,8 @@ std::vector<double> ConsistentState(const MixerDae& dae, const PlantState& s) {
   std::vector<double> y(dae.size(), 0.0);
   dae.SetState(s, y);
   for (std::size_t j = 0; j < dae.points(); ++j) {
-    const SpeciationResult r = SolveSpeciation(dae.PointComposition(j, y), dae.dg_cal_per_mol(),
-                                               dae.PointTemperature(j, y));
+    const SpeciationResult r = SolveSpeciation(
+        dae.PointComposition(j, y), dae.dg_cal_per_mol(), dae.PointTemperature(j, y));
     dae.SetAlgebraic(j, r, y);
   }
   return y;
@@ -102,12 +102,14 @@ TEST(MixerDae, ResidualVanishesAtTheEquilibriumWithTheBalancesSlopes) {
       // The reported pH is the speciation's. x-delta forms [H+] = alpha + x + delta, which
       // cancels digits in base: its pH is good to 4 u (alpha + |x| + |delta|) / (H ln 10).
       for (std::size_t j = 0; j < dae.points(); ++j) {
-        const SpeciationResult sp = SolveSpeciation(dae.PointComposition(j, y),
-                                                    dae.dg_cal_per_mol(), dae.PointTemperature(j, y));
+        const SpeciationResult sp = SolveSpeciation(
+            dae.PointComposition(j, y), dae.dg_cal_per_mol(), dae.PointTemperature(j, y));
         double tol = 1e-10;
         if (f == IdaFormulation::kXDelta) {
-          const double terms = dae.PointComposition(j, y).strong_acid + std::abs(sp.x) + std::abs(sp.delta);
-          tol += 4.0 * std::numeric_limits<double>::epsilon() * terms / (sp.hydrogen * std::log(10.0));
+          const double terms =
+              dae.PointComposition(j, y).strong_acid + std::abs(sp.x) + std::abs(sp.delta);
+          tol +=
+              4.0 * std::numeric_limits<double>::epsilon() * terms / (sp.hydrogen * std::log(10.0));
         }
         EXPECT_NEAR(dae.Ph(j, y), sp.ph, tol) << ToString(f) << " point " << j;
       }
@@ -140,7 +142,8 @@ TEST(MixerDae, BalanceRowsAreTheExactMixersRatesAndSources) {
 }
 
 // Central differences of the residual, step 1e-7 relative (pH: 1e-7 absolute).
-std::vector<double> FiniteDifferenceJacobian(const MixerDae& dae, double cj,
+std::vector<double> FiniteDifferenceJacobian(const MixerDae& dae,
+                                             double cj,
                                              const std::vector<double>& y,
                                              const std::vector<double>& yp) {
   const std::size_t n = dae.size();
@@ -187,12 +190,14 @@ TEST(MixerDae, AnalyticJacobianMatchesFiniteDifferencesFromPh1To13InEveryFormula
         // delta cancels digits so that no difference step both keeps H > 0 and resolves it.
         const double base_max = f == IdaFormulation::kXDelta ? 0.0 : 2.0;
         for (MixerState* m : {&s.mixers[0], &s.mixers[1], &s.blender}) {
-          m->composition = {.weak_acid = 0.06 * rng.Uniform(), .strong_acid = 0.03 * rng.Uniform(),
-                            .salt = 0.005 * rng.Uniform(), .base = 0.0};
-          m->composition.base =
-              f == IdaFormulation::kXDelta
-                  ? 0.8 * rng.Uniform() * m->composition.strong_acid
-                  : base_max * rng.Uniform() * (m->composition.weak_acid + m->composition.strong_acid);
+          m->composition = {.weak_acid = 0.06 * rng.Uniform(),
+                            .strong_acid = 0.03 * rng.Uniform(),
+                            .salt = 0.005 * rng.Uniform(),
+                            .base = 0.0};
+          m->composition.base = f == IdaFormulation::kXDelta
+                                    ? 0.8 * rng.Uniform() * m->composition.strong_acid
+                                    : base_max * rng.Uniform() *
+                                          (m->composition.weak_acid + m->composition.strong_acid);
           m->temperature_k = 280.0 + 45.0 * rng.Uniform();
         }
         const std::vector<double> y = ConsistentState(dae, s);
@@ -205,7 +210,8 @@ TEST(MixerDae, AnalyticJacobianMatchesFiniteDifferencesFromPh1To13InEveryFormula
           const std::vector<double> fd = FiniteDifferenceJacobian(dae, cj, y, yp);
           for (std::size_t i = 0; i < n; ++i) {
             double row_scale = 0.0;
-            for (std::size_t k = 0; k < n; ++k) row_scale = std::max(row_scale, std::abs(fd[i + k * n]));
+            for (std::size_t k = 0; k < n; ++k)
+              row_scale = std::max(row_scale, std::abs(fd[i + k * n]));
             for (std::size_t k = 0; k < n; ++k) {
               const double a = jac[i + k * n], b = fd[i + k * n];
               EXPECT_NEAR(a, b, kRelTol * std::max(row_scale, std::abs(b)))
@@ -246,8 +252,9 @@ TEST(MixerDae, AlgebraicSlopesAreTheTimeDerivativeOfTheEquilibriumPh) {
     dae.SetState(s2, y2);
     for (std::size_t j = 1; j < dae.points(); ++j) {
       auto ph = [&](const std::vector<double>& v) {
-        return SolveSpeciation(dae.PointComposition(j, v), dae.dg_cal_per_mol(),
-                               dae.PointTemperature(j, v)).ph;
+        return SolveSpeciation(
+                   dae.PointComposition(j, v), dae.dg_cal_per_mol(), dae.PointTemperature(j, v))
+            .ph;
       };
       const double fd = (-3.0 * ph(y) + 4.0 * ph(y1) - ph(y2)) / (2.0 * step.dt_s);
       const double slope = yp[dae.AlgebraicIndex(j)];

@@ -1,11 +1,11 @@
 // The thesis's random stream (QuickBASIC RND and RANDOMIZE) and Rhinehart's Gaussian.
 #include "model/random.hpp"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <cstdint>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 namespace pmbc::model {
 namespace {

@@ -3,12 +3,12 @@
 // identical inputs.
 #include "model/replay.hpp"
 
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "control/closed_loop.hpp"
 #include "model/random.hpp"
@@ -108,8 +108,8 @@ TEST(Replay, ThesisAndExactEnginesDifferPointwiseOnIdenticalInputsByTheEulerErro
   std::vector<double> d_out;
   double worst_in = 0.0;
   for (std::size_t i = 0; i < exact.passes.size(); ++i) {
-    worst_in = std::max(worst_in,
-                        std::abs(exact.passes[i].values.ph[0] - thesis.passes[i].values.ph[0]));
+    worst_in =
+        std::max(worst_in, std::abs(exact.passes[i].values.ph[0] - thesis.passes[i].values.ph[0]));
     d_out.push_back(std::abs(exact.passes[i].values.ph[2] - thesis.passes[i].values.ph[2]));
   }
   std::sort(d_out.begin(), d_out.end());

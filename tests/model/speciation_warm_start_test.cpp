@@ -1,8 +1,8 @@
 // SolveSpeciation from a warm start, as the exact engine calls it every pass: a Newton
 // step that rounds to the current pH ends the solve (it used to bisect away from it).
-#include <cmath>
-
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 #include "model/equilibrium.hpp"
 

@@ -1,6 +1,7 @@
 // pmbc's replacements inside SUNDIALS: the project-built serial vector operations
 // (fast_nvector.hpp) against nvector_serial's own, and the Eigen dense linear solver
 // (eigen_linear_solver.hpp) against SUNLinSol_Dense. [docs/engines.md section 5]
+#include <gtest/gtest.h>
 #include <sunlinsol/sunlinsol_dense.h>
 #include <sunmatrix/sunmatrix_dense.h>
 
@@ -8,8 +9,6 @@
 #include <cmath>
 #include <limits>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "model/eigen_linear_solver.hpp"
 #include "model/fast_nvector.hpp"
@@ -23,7 +22,8 @@ constexpr double kEps = std::numeric_limits<double>::epsilon();
 
 class SundialsExtensions : public ::testing::Test {
  protected:
-  NVectorPtr Vector(sunindextype n, bool fast, Pcg64Random& rng, double lo = -1.0, double hi = 1.0) {
+  NVectorPtr Vector(
+      sunindextype n, bool fast, Pcg64Random& rng, double lo = -1.0, double hi = 1.0) {
     NVectorPtr v(N_VNew_Serial(n, ctx_));
     if (fast) UseFastSerialOps(v.get());
     for (double& x : Span(v.get())) x = lo + (hi - lo) * rng.Uniform();
@@ -38,7 +38,8 @@ class SundialsExtensions : public ::testing::Test {
 TEST_F(SundialsExtensions, FastSerialOpsComputeWhatNvectorSerialDoes) {
   Pcg64Random rng(5);
   for (sunindextype n : {1, 7, 13, 19}) {
-    NVectorPtr x = Vector(n, true, rng), y = Vector(n, true, rng), w = Vector(n, true, rng, 0.1, 2.0);
+    NVectorPtr x = Vector(n, true, rng), y = Vector(n, true, rng),
+               w = Vector(n, true, rng, 0.1, 2.0);
     NVectorPtr id = Vector(n, true, rng), z = Vector(n, true, rng), ref = Vector(n, false, rng);
     for (double& v : Span(id.get())) v = v > 0.0 ? 1.0 : 0.0;
     auto same = [&](const char* what) {
@@ -83,7 +84,8 @@ TEST_F(SundialsExtensions, FastSerialOpsComputeWhatNvectorSerialDoes) {
     close(N_VMin(x.get()), N_VMin_Serial(x.get()), "min");
     close(N_VWrmsNorm(x.get(), w.get()), N_VWrmsNorm_Serial(x.get(), w.get()), "wrmsnorm");
     close(N_VWrmsNormMask(x.get(), w.get(), id.get()),
-          N_VWrmsNormMask_Serial(x.get(), w.get(), id.get()), "wrmsnormmask");
+          N_VWrmsNormMask_Serial(x.get(), w.get(), id.get()),
+          "wrmsnormmask");
     // Fused: z = 0.5 x - 2 y + 3 z, with z among the inputs.
     N_VScale_Serial(1.0, z.get(), ref.get());
     std::array<sunrealtype, 3> c = {0.5, -2.0, 3.0};
@@ -94,7 +96,8 @@ TEST_F(SundialsExtensions, FastSerialOpsComputeWhatNvectorSerialDoes) {
           0.5 * Span(x.get())[i] - 2.0 * Span(y.get())[i] + 3.0 * Span(ref.get())[i];
     }
     ASSERT_EQ(N_VLinearCombination(3, c.data(), xs.data(), z.get()), 0);
-    for (sunindextype i = 0; i < n; ++i) close(Span(z.get())[i], expect[static_cast<std::size_t>(i)], "lincomb");
+    for (sunindextype i = 0; i < n; ++i)
+      close(Span(z.get())[i], expect[static_cast<std::size_t>(i)], "lincomb");
     // Z_i = a_i x + Y_i with Z_0 = x itself.
     NVectorPtr x_copy = Vector(n, false, rng);
     N_VScale_Serial(1.0, x.get(), x_copy.get());

@@ -48,9 +48,8 @@ Inputs StepLoopWindow() {
   o.engine = EngineKind::kExact;
   QBasicRandom rng(747.0);
   std::vector<MixerInputs> all;
-  control::RunClosedLoop(o, rng, [&all](const control::PassRecord& p) {
-    all.push_back(control::MixerInputsOf(p));
-  });
+  control::RunClosedLoop(
+      o, rng, [&all](const control::PassRecord& p) { all.push_back(control::MixerInputsOf(p)); });
   constexpr std::size_t kFirst = 2070, kCount = 50;  // 414 s / 0.2 s, 10 s
   const ReplayResult exact = Replay(std::span(all).first(kFirst), EngineKind::kExact, {});
   return {std::vector<MixerInputs>(all.begin() + kFirst, all.begin() + kFirst + kCount),

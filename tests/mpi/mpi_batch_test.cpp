@@ -23,8 +23,8 @@
 #include <vector>
 
 #include "batch_test_util.hpp"
-#include "cli_test_util.hpp"
-#include "measures.hpp"
+#include "scenario/measures.hpp"
+#include "test_util/test_util.hpp"
 
 namespace pmbc::app {
 namespace {
@@ -36,13 +36,13 @@ using batch_test::ExpectWholeRows;
 using batch_test::kLargeCases;
 using batch_test::kLargeStudy;
 using batch_test::QueryInt;
-using cli_test::Contains;
-using cli_test::ReadText;
-using cli_test::RunInWork;
-using cli_test::RunPmbc;
-using cli_test::RunResult;
-using cli_test::ScratchDir;
-using cli_test::WriteText;
+using test::Contains;
+using test::ReadText;
+using test::RunInWork;
+using test::RunPmbc;
+using test::RunResult;
+using test::ScratchDir;
+using test::WriteText;
 
 const std::string kSource = PMBC_SOURCE_DIR;
 
@@ -170,7 +170,7 @@ TEST(MpiBatch, Table65GivesTheResultsTableOfOneJobWithTwoAndThreeRanks) {
   const std::string d1 = Dump(dir / "j1.sqlite");
   // 10 columns before the measures, the measures, settings and summary, and a separator per row
   EXPECT_EQ(std::count(d1.begin(), d1.end(), '\n'),
-            static_cast<std::ptrdiff_t>(20 * (10 + Measures().size() + 2 + 1)));
+            static_cast<std::ptrdiff_t>(20 * (10 + scenario::Measures().size() + 2 + 1)));
   EXPECT_EQ(d1, Dump(dir / "m2.sqlite"));
   EXPECT_EQ(d1, Dump(dir / "m3.sqlite"));
   // The timings say which rank ran each case, and how many ranks ran cases.

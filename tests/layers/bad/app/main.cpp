@@ -1,0 +1,3 @@
+// the command line may include everything
+#include <CLI/CLI.hpp>
+#include "reproduction/page.hpp"

@@ -1,0 +1,3 @@
+#include "model/water.hpp"
+#include <vector>
+#include "control/closed_loop.hpp"
