@@ -12,16 +12,19 @@ namespace pmbc::app {
 //! Exit codes of `pmbc`. [docs/cli.md]
 enum ExitCode : int {
   kExitOk = 0,
-  kExitFailed = 1,      //!< a run that failed numerically
-  kExitUsage = 2,       //!< usage and input errors (bad flag, bad file, bad value)
-  kExitRegression = 3,  //!< pmbc batch --compare: a number moved against the golden file
+  kExitFailed = 1,         //!< the work failed: numerically, or writing its output
+  kExitUsage = 2,          //!< usage and input errors (bad flag, bad file, bad value)
+  kExitRegression = 3,     //!< pmbc batch --compare: a number moved against the golden file
+  kExitInterrupted = 128,  //!< plus the signal: 130 for SIGINT, 143 for SIGTERM (io/interrupt.hpp)
 };
 
 using io::InputError;
 
 //! Runs `action` and returns its exit code. An exception it throws is reported on standard
 //! error as "PROGRAM: error: ..." (InputError, std::invalid_argument: exit code 2) or
-//! "PROGRAM: failed: ..." (any other std::exception: exit code 1).
+//! "PROGRAM: failed: ..." (any other std::exception, io::WriteError among them: exit code 1);
+//! io::Interrupted gives 128 + the signal. A failed write to standard output turns exit
+//! code 0 into 1.
 [[nodiscard]] int RunReportingErrors(const char* program, const std::function<int()>& action);
 
 }  // namespace pmbc::app

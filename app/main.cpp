@@ -4,6 +4,7 @@
 
 #include "cli_error.hpp"
 #include "commands.hpp"
+#include "io/interrupt.hpp"
 #include "io/version.hpp"
 
 int main(int argc, char** argv) {
@@ -43,5 +44,6 @@ int main(int argc, char** argv) {
     return kExitUsage;
   }
   if (!action) return kExitUsage;
+  pmbc::io::InstallInterruptHandlers();
   return RunReportingErrors("pmbc", action);
 }

@@ -4,6 +4,9 @@ configure_file(version.hpp.in ${PROJECT_BINARY_DIR}/generated/io/version.hpp @ON
 pmbc_add_library(io
   atomic_file.cpp
   csv.cpp
+  interrupt.cpp
+  output_files.cpp
+  paths.cpp
 )
 install(FILES ${PROJECT_BINARY_DIR}/generated/io/version.hpp
   DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/pmbc/io)

@@ -1,0 +1,36 @@
+// SIGINT and SIGTERM as a request to stop: the handler only records the signal; the work
+// checks it at its next sample, case or replicate (ThrowIfInterrupted), unwinds, and every
+// temporary output file is removed on the way out (OutputFiles). A second signal while the
+// first is pending ends the process at once (exit 128 + signal), as a user pressing Ctrl-C
+// twice expects.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+
+namespace pmbc::io {
+
+//! The work stopped on a signal. The command line exits with 128 + signal() (130 for
+//! SIGINT, 143 for SIGTERM).
+class Interrupted : public std::runtime_error {
+ public:
+  explicit Interrupted(int signal);
+  [[nodiscard]] int signal() const { return signal_; }
+
+ private:
+  int signal_;
+};
+
+//! Installs the handler of SIGINT and SIGTERM (once per process; later calls do nothing).
+void InstallInterruptHandlers();
+
+//! The signal received and not yet acted on, or 0.
+[[nodiscard]] int PendingSignal();
+
+//! Throws Interrupted when a signal is pending.
+void ThrowIfInterrupted();
+
+//! Clears a pending signal (tests).
+void ClearPendingSignal();
+
+}  // namespace pmbc::io
