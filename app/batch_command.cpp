@@ -9,6 +9,7 @@
 #include "batch/report.hpp"
 #include "batch/resume.hpp"
 #include "cli_error.hpp"
+#include "io/paths.hpp"
 #include "io/version.hpp"
 #include "model/random.hpp"
 
@@ -50,6 +51,9 @@ void FinishBatchFlags(CLI::App& sub, BatchConfig& cfg) {
 }
 
 BatchPlan ReadBatch(const BatchConfig& cfg) {
+  // Every path before the work: the study and the golden file are readable files, the db is
+  // a file that can be written (a db that exists is resumed) and is neither of them.
+  io::CheckPaths({{"study", cfg.study}, {"--compare", cfg.compare}}, {{"--db", cfg.db}});
   BatchPlan plan;
   plan.cfg = cfg;
   plan.progress_mode = ParseProgressMode(cfg.progress);

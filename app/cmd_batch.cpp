@@ -12,6 +12,7 @@
 #include "batch_command.hpp"
 #include "cli_error.hpp"
 #include "commands.hpp"
+#include "io/interrupt.hpp"
 #include "progress.hpp"
 
 namespace pmbc::app {
@@ -35,10 +36,17 @@ int RunBatch(const BatchConfig& cfg) {
   Progress progress(static_cast<int>(plan.todo.size()), plan.progress_mode);
   const auto start = std::chrono::steady_clock::now();
   // The failures are counted from the db by ReportBatch.
-  (void)batch::RunStudyCases(
-      plan.study, plan.todo, cfg.jobs, *plan.db, [&progress](int stored, int failed) {
-        progress.Update(stored, failed);
-      });
+  try {
+    (void)batch::RunStudyCases(
+        plan.study, plan.todo, cfg.jobs, *plan.db, [&progress](int stored, int failed) {
+          progress.Update(stored, failed);
+        });
+  } catch (const io::Interrupted&) {
+    progress.Finish();
+    std::cerr << "pmbc batch: stopped; the cases completed so far are in " << plan.db_name
+              << (cfg.db.empty() ? " and are lost" : "; rerun the same command to resume") << "\n";
+    throw;
+  }
   progress.Finish();
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -26,6 +26,9 @@
 #include "flag_values.hpp"
 #include "io/atomic_file.hpp"
 #include "io/csv.hpp"
+#include "io/interrupt.hpp"
+#include "io/output_files.hpp"
+#include "io/paths.hpp"
 #include "scenario/estimator_study_csv.hpp"
 #include "scenario/run_csv.hpp"
 
@@ -189,11 +192,11 @@ double Setpoint(const StudyArgs& a) {
   return sp;
 }
 
-void WriteSummary(const StudyArgs& a, const std::string& text) {
+//! Prints the Markdown summary, writes it to --summary too, and commits every output.
+void WriteSummary(const StudyArgs& a, const std::string& text, io::OutputFiles& outputs) {
+  if (!a.summary_path.empty()) outputs.Open({"--summary", a.summary_path}) << text;
+  outputs.Commit();
   std::cout << text;
-  if (!a.summary_path.empty()) {
-    io::WriteFileAtomically(a.summary_path, [&text](std::ostream& os) { os << text; });
-  }
 }
 
 // ---- monte-carlo ----------------------------------------------------------------------
@@ -227,27 +230,24 @@ int RunMonteCarloMode(const StudyArgs& a) {
   o.fit.delta_method = !a.no_delta;
   if (auto e = estimation::Validate(o)) throw io::InputError(*e);
 
-  std::string fits_csv;
-  std::function<void(const estimation::ReplicateFit&)> observer;
-  if (!a.fits_out.empty()) {
-    fits_csv = scenario::ReplicateFitsCsvHeader();
-    observer = [&](const estimation::ReplicateFit& r) {
-      fits_csv += scenario::ReplicateFitCsvLine(r, o.configs[r.config]);
-    };
-  }
+  io::OutputFiles outputs;
+  std::ostream& out = outputs.Open({"--out", a.out_path});
+  std::ostream* fits = a.fits_out.empty() ? nullptr : &outputs.Open({"--fits-out", a.fits_out});
+  if (fits) *fits << scenario::ReplicateFitsCsvHeader();
+  // Every replicate's fit streamed to --fits-out; a signal stops the study at the next fit.
+  const auto observer = [&](const estimation::ReplicateFit& r) {
+    io::ThrowIfInterrupted();
+    if (fits) *fits << scenario::ReplicateFitCsvLine(r, o.configs[r.config]);
+  };
   const estimation::MonteCarloResult r = estimation::RunMonteCarlo(o, observer);
 
   // The statistics CSV: one row per config and quantity, and the joint coverage.
-  io::WriteFileAtomically(a.out_path,
-                          [&r](std::ostream& os) { scenario::WriteMonteCarloCsv(os, r); });
-  if (!a.fits_out.empty()) {
-    io::WriteFileAtomically(a.fits_out, [&fits_csv](std::ostream& os) { os << fits_csv; });
-  }
+  scenario::WriteMonteCarloCsv(out, r);
 
   std::ostringstream md;
   md << estimation::MonteCarloMarkdown(o, r);
   md << "\nwritten to " << a.out_path << (a.fits_out.empty() ? "" : " and " + a.fits_out) << "\n";
-  WriteSummary(a, md.str());
+  WriteSummary(a, md.str(), outputs);
   return kExitOk;
 }
 
@@ -271,13 +271,13 @@ int RunIdentifiabilityMode(const StudyArgs& a) {
   if (auto e = estimation::Validate(o)) throw io::InputError(*e);
   const std::vector<estimation::IdentifiabilityCell> cells = estimation::IdentifiabilityMap(o);
 
-  io::WriteFileAtomically(
-      a.out_path, [&cells](std::ostream& os) { scenario::WriteIdentifiabilityCsv(os, cells); });
+  io::OutputFiles outputs;
+  scenario::WriteIdentifiabilityCsv(outputs.Open({"--out", a.out_path}), cells);
 
   std::ostringstream md;
   md << estimation::IdentifiabilityMarkdown(o, cells);
   md << "\nwritten to " << a.out_path << "\n";
-  WriteSummary(a, md.str());
+  WriteSummary(a, md.str(), outputs);
   return kExitOk;
 }
 
@@ -316,13 +316,13 @@ int RunReplayMode(const StudyArgs& a) {
   const std::vector<estimation::ReplaySummary> sums =
       estimation::SummarizeReplay(configs, instants, fits, out_of_step);
 
-  io::WriteFileAtomically(
-      a.out_path, [&](std::ostream& os) { scenario::WriteReplayCsv(os, configs, instants, fits); });
+  io::OutputFiles outputs;
+  scenario::WriteReplayCsv(outputs.Open({"--out", a.out_path}), configs, instants, fits);
 
   std::ostringstream md;
   md << estimation::ReplayMarkdown(a.run_path, instants, sums, matches, out_of_step);
   md << "\nwritten to " << a.out_path << "\n";
-  WriteSummary(a, md.str());
+  WriteSummary(a, md.str(), outputs);
   return kExitOk;
 }
 
@@ -336,6 +336,10 @@ int RunStudy(const StudyArgs& a, const ModeFlags& flags) {
     }
   };
   const StudyMode mode = kStudyModeNames.Parse(a.mode, "--mode");
+  // Every path before the work (a Monte Carlo takes minutes).
+  io::CheckPaths(
+      {{"--run", a.run_path}},
+      {{"--out", a.out_path}, {"--summary", a.summary_path}, {"--fits-out", a.fits_out}});
   if (mode != StudyMode::kMonteCarlo) reject(flags.monte_carlo, "monte-carlo");
   if (mode != StudyMode::kIdentifiability) reject(flags.identifiability, "identifiability");
   if (mode != StudyMode::kReplay) reject(flags.replay, "replay");

@@ -1,4 +1,5 @@
 // `pmbc report`: tables of a results db made by `pmbc batch`. [docs/batch.md]
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <string>
@@ -8,7 +9,8 @@
 #include "batch/results_db.hpp"
 #include "cli_error.hpp"
 #include "commands.hpp"
-#include "io/atomic_file.hpp"
+#include "io/output_files.hpp"
+#include "io/paths.hpp"
 #include "scenario/measures.hpp"
 
 namespace pmbc::app {
@@ -40,7 +42,12 @@ std::vector<std::string> SplitList(const std::string& text) {
 }
 
 int RunReport(const ReportConfig& cfg) {
+  // The db opened first (read only; its own message says how to make one), then every path
+  // checked before any output: --out must not be the db.
+  if (std::filesystem::exists(cfg.db)) io::CheckInputFile({"db", cfg.db});  // not a FIFO
   const std::unique_ptr<batch::ResultsDb> db = batch::ResultsDb::OpenExisting(cfg.db);
+  const bool to_stdout = cfg.out.empty() || cfg.out == "-";
+  io::CheckPaths({{"db", cfg.db}}, {{"--out", to_stdout ? std::string() : cfg.out}});
   const auto study = db->ReadStudy();
   if (!study)
     throw io::InputError(cfg.db + ": holds no study yet; run pmbc batch STUDY.toml --db " + cfg.db);
@@ -66,10 +73,10 @@ int RunReport(const ReportConfig& cfg) {
   }
   batch::CheckReportOptions(design, o);
   const std::string text = batch::Report(design, db->ReadResults(), o);
-  if (cfg.out.empty() || cfg.out == "-") {
+  if (to_stdout) {
     std::cout << text;
   } else {
-    io::WriteFileAtomically(cfg.out, [&text](std::ostream& os) { os << text; });
+    io::WriteOutput({"--out", cfg.out}, [&text](std::ostream& os) { os << text; });
   }
   return kExitOk;
 }

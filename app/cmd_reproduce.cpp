@@ -1,6 +1,7 @@
 // `pmbc reproduce`: run the shipped studies over the thesis's seeds and over PCG64 seeds with
 // a list of engines, and write docs/reproduction.md: the thesis's numbers beside pmbc's, with
 // 95 % intervals and verdicts. [docs/reproduction.md, docs/cli.md]
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <sstream>
@@ -9,7 +10,8 @@
 
 #include "cli_error.hpp"
 #include "commands.hpp"
-#include "io/atomic_file.hpp"
+#include "io/output_files.hpp"
+#include "io/paths.hpp"
 #include "progress.hpp"
 #include "reproduction/reproduction.hpp"
 
@@ -64,12 +66,28 @@ int RunReproduce(ReproduceConfig cfg) {
   if (!cfg.thesis_seeds.empty()) cmd += " --thesis-seeds " + cfg.thesis_seeds;
   cmd += " --jobs " + std::to_string(o.jobs);
   o.command = cmd;
-  const reproduction::Reproduction r = reproduction::Reproduce(o, std::cerr);
-  if (cfg.out.empty() || cfg.out == "-") {
-    std::cout << r.page;
-  } else {
-    io::WriteFileAtomically(cfg.out, [&r](std::ostream& os) { os << r.page; });
+  // Every path before the work (a whole reproduction takes minutes): the studies are readable
+  // files, --db-dir a folder that can be written, --out a file that can be written and none
+  // of the studies or of the dbs kept in --db-dir.
+  const bool to_stdout = cfg.out.empty() || cfg.out == "-";
+  std::vector<io::NamedPath> inputs;
+  for (const std::string& name : reproduction::ReproductionStudies()) {
+    inputs.push_back(
+        {"--studies", (std::filesystem::path(o.studies_dir) / (name + ".toml")).string()});
+    if (!o.db_dir.empty()) {
+      for (const char* suffix : {".sqlite", "-pcg64.sqlite"}) {
+        const std::string db = (std::filesystem::path(o.db_dir) / (name + suffix)).string();
+        if (std::filesystem::exists(db)) inputs.push_back({"--db-dir", db});
+      }
+    }
   }
+  io::CheckOutputFolder({"--db-dir", o.db_dir});
+  io::CheckPaths(inputs, {{"--out", to_stdout ? std::string() : cfg.out}});
+  io::OutputFiles outputs;
+  std::ostream* page = to_stdout ? &std::cout : &outputs.Open({"--out", cfg.out});
+  const reproduction::Reproduction r = reproduction::Reproduce(o, std::cerr);
+  *page << r.page;
+  outputs.Commit();
   std::cerr << "pmbc reproduce: " << r.cases << " cases (" << r.ran << " run now, " << r.failed
             << " failed) in " << static_cast<long long>(r.wall_s + 0.5) << " s"
             << (cfg.out.empty() ? "" : "; wrote " + cfg.out) << "\n";

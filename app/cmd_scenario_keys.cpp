@@ -3,7 +3,8 @@
 
 #include "cli_error.hpp"
 #include "commands.hpp"
-#include "io/atomic_file.hpp"
+#include "io/output_files.hpp"
+#include "io/paths.hpp"
 #include "scenario/scenario.hpp"
 
 namespace pmbc::app {
@@ -17,11 +18,12 @@ void AddScenarioKeysCommand(CLI::App& app, CommandAction& action) {
   sub->add_option("--out", *out, "write to FILE instead of standard output");
   sub->callback([out, &action] {
     action = [out] {
+      io::CheckPaths({}, {{"--out", *out}});
       const std::string text = scenario::ScenarioKeysMarkdown();
       if (out->empty()) {
         std::cout << text;
       } else {
-        io::WriteFileAtomically(*out, [&text](std::ostream& os) { os << text; });
+        io::WriteOutput({"--out", *out}, [&text](std::ostream& os) { os << text; });
       }
       return kExitOk;
     };

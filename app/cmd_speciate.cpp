@@ -21,6 +21,8 @@
 #include "common/name_table.hpp"
 #include "io/atomic_file.hpp"
 #include "io/csv.hpp"
+#include "io/output_files.hpp"
+#include "io/paths.hpp"
 #include "model/composition.hpp"
 #include "model/equilibrium.hpp"
 #include "model/equilibrium_thesis.hpp"
@@ -222,11 +224,12 @@ std::vector<SpeciationRow> Solve(const std::string& file,
 
 int RunSpeciate(const SpeciateArgs& args) {
   const SpeciationSolver solver = ParseSpeciationSolver(args.solver_name);
+  io::CheckPaths({{"--in", args.in_path}}, {{"--out", args.out_path}});
   const io::CsvTable table = io::ReadCsvFile(args.in_path);
   const std::vector<SpeciationCase> cases = ReadCases(table, args.allow_extrapolation);
   const std::vector<SpeciationRow> results = Solve(table.file, cases, solver);
 
-  io::WriteFileAtomically(args.out_path, [&](std::ostream& out) {
+  io::WriteOutput({"--out", args.out_path}, [&](std::ostream& out) {
     std::vector<std::string> header = table.header;
     header.insert(header.end(), kOutputColumns.begin(), kOutputColumns.end());
     io::WriteCsvRow(out, header);

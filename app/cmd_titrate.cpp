@@ -23,6 +23,8 @@
 #include "flag_values.hpp"
 #include "io/atomic_file.hpp"
 #include "io/csv.hpp"
+#include "io/output_files.hpp"
+#include "io/paths.hpp"
 #include "model/composition.hpp"
 #include "model/equilibrium.hpp"
 #include "model/influent.hpp"
@@ -86,6 +88,8 @@ std::optional<double> BaseAtPh(const std::vector<model::TitrationPoint>& curve, 
 
 int RunTitrate(const TitrateArgs& args) {
   // Check everything before any output.
+  const bool to_stdout = args.out_path.empty() || args.out_path == "-";
+  io::CheckPaths({}, {{"--out", to_stdout ? std::string() : args.out_path}});
   model::Composition acid;
   acid.weak_acid = FlagConcentration("--weak-acid", args.weak_acid);
   acid.strong_acid = FlagConcentration("--strong-acid", args.strong_acid);
@@ -140,7 +144,7 @@ int RunTitrate(const TitrateArgs& args) {
                                    : "not reached (pH " + Sig(curve.front().ph, 5) + " to " +
                                          Sig(curve.back().ph, 5) + " over " + range_text + ")";
 
-  if (args.out_path.empty() || args.out_path == "-") {
+  if (to_stdout) {
     write_csv(std::cout);
     std::cout.flush();
     if (!std::cout) throw std::runtime_error("writing the CSV to standard output failed");
@@ -150,7 +154,7 @@ int RunTitrate(const TitrateArgs& args) {
     return kExitOk;
   }
 
-  io::WriteFileAtomically(args.out_path, write_csv);
+  io::WriteOutput({"--out", args.out_path}, write_csv);
   const model::TitrationPoint* steepest = &curve.front();
   for (const model::TitrationPoint& p : curve) {
     if (p.gain > steepest->gain) steepest = &p;

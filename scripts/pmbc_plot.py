@@ -193,6 +193,33 @@ def plot_box(plt, args):
     return fig
 
 
+def check_paths(inputs, out):
+    """The paths before the work, as pmbc's commands check them (src/io/paths.hpp): each input
+    a readable regular file, the output not a folder, in a writable folder, and not one of the
+    inputs (compared as files). Returns the problem's message, or None."""
+    for path in inputs:
+        if not os.path.exists(path):
+            return f"'{path}': cannot open for reading: No such file or directory"
+        if os.path.isdir(path):
+            return f"'{path}' is a folder; give a file"
+        if not os.path.isfile(path):
+            return f"'{path}' is not a regular file (a FIFO, a device or a socket); give a file"
+        if not os.access(path, os.R_OK):
+            return f"'{path}': cannot open for reading: Permission denied"
+    if os.path.isdir(out):
+        return f"--out '{out}' is a folder; give a file name (e.g. {os.path.join(out, 'plot.png')})"
+    folder = os.path.dirname(out) or "."
+    if not os.path.isdir(folder):
+        return f"--out '{out}': the folder '{folder}' does not exist; create it or choose another path"
+    if not os.access(folder, os.W_OK | os.X_OK):
+        return f"--out '{out}': the folder '{folder}' is not writable; choose another path"
+    for path in inputs:
+        if os.path.exists(out) and os.path.samefile(out, path):
+            return (f"--out '{out}' is the same file as the input '{path}'; writing it would "
+                    "overwrite the input: choose another path")
+    return None
+
+
 def main(argv):
     ap = argparse.ArgumentParser(prog="pmbc plot", description=__doc__,
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -212,6 +239,10 @@ def main(argv):
         ap.error("--out must name a .png file")
     if not (args.base_max > 0 and math.isfinite(args.base_max)):
         ap.error("--base-max must be a positive number")
+    problem = check_paths(args.inputs, args.out)
+    if problem:
+        print(f"pmbc plot: error: {problem}", file=sys.stderr)
+        return 2
     try:
         import matplotlib
         matplotlib.use("Agg")
@@ -226,9 +257,6 @@ def main(argv):
         print(f"pmbc plot: error: {e}", file=sys.stderr)
         return 2
     out_dir = os.path.dirname(os.path.abspath(args.out))
-    if not os.path.isdir(out_dir):
-        print(f"pmbc plot: error: cannot write '{args.out}': the folder does not exist", file=sys.stderr)
-        return 2
     fd, tmp = tempfile.mkstemp(suffix=".png", dir=out_dir)
     os.close(fd)
     try:

@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "control/closed_loop.hpp"
+#include "io/interrupt.hpp"
 #include "io/version.hpp"
 #include "model/random.hpp"
 #include "scenario/measures.hpp"
@@ -246,7 +247,8 @@ int RunStudyCases(const Study& st,
   std::deque<CaseOutcome> done;
   auto work = [&](int worker) {
     for (;;) {
-      if (stop.load()) return;
+      // A signal (io/interrupt.hpp) stops the workers at their next case.
+      if (stop.load() || io::PendingSignal() != 0) return;
       const std::size_t k = next.fetch_add(1);
       if (k >= todo.size()) return;
       CaseOutcome o = RunCase(st, *todo[k], worker, jobs);
@@ -260,14 +262,37 @@ int RunStudyCases(const Study& st,
   std::vector<std::thread> threads;
   const int n = std::min<int>(jobs, static_cast<int>(todo.size()));
   for (int w = 0; w < n; ++w) threads.emplace_back(work, w);
-  try {
-    while (static_cast<std::size_t>(store.stored()) < todo.size()) {
-      std::unique_lock<std::mutex> lock(mu);
-      ready.wait(lock, [&] { return !done.empty(); });
+  auto store_done = [&] {
+    std::unique_lock<std::mutex> lock(mu);
+    while (!done.empty()) {
       const CaseOutcome o = std::move(done.front());
       done.pop_front();
       lock.unlock();
       store.Store(o);
+      lock.lock();
+    }
+  };
+  try {
+    while (static_cast<std::size_t>(store.stored()) < todo.size()) {
+      std::unique_lock<std::mutex> lock(mu);
+      ready.wait_for(lock, std::chrono::milliseconds(100), [&] { return !done.empty(); });
+      if (done.empty()) {
+        if (io::PendingSignal() != 0) break;
+        continue;
+      }
+      const CaseOutcome o = std::move(done.front());
+      done.pop_front();
+      lock.unlock();
+      store.Store(o);
+    }
+    if (io::PendingSignal() != 0) {
+      // Interrupted: the cases in flight finish and are stored (each in its own
+      // transaction), so that a rerun resumes after them.
+      stop = true;
+      for (std::thread& t : threads) t.join();
+      threads.clear();
+      store_done();
+      io::ThrowIfInterrupted();
     }
   } catch (...) {
     stop = true;

@@ -1,7 +1,5 @@
 #include "io/interrupt.hpp"
 
-#include <unistd.h>
-
 #include <atomic>
 #include <csignal>
 #include <cstring>
@@ -12,9 +10,10 @@ namespace {
 volatile std::sig_atomic_t g_signal = 0;
 std::atomic<bool> g_installed{false};
 
+// Only records the signal (the first one: a signal sent to the process and to its group, as
+// timeout(1) and job control do, arrives twice and must not end the process half-way).
 extern "C" void OnSignal(int signal) {
-  if (g_signal != 0) _exit(128 + signal);  // a second signal: stop now
-  g_signal = signal;
+  if (g_signal == 0) g_signal = signal;
 }
 
 }  // namespace
@@ -24,7 +23,7 @@ Interrupted::Interrupted(int signal)
                          (signal == SIGINT    ? "SIGINT"
                           : signal == SIGTERM ? "SIGTERM"
                                               : "signal " + std::to_string(signal)) +
-                         "; no output file written"),
+                         "; the work stopped at its next step and removed its temporary files"),
       signal_(signal) {}
 
 void InstallInterruptHandlers() {

@@ -1,8 +1,7 @@
 // SIGINT and SIGTERM as a request to stop: the handler only records the signal; the work
 // checks it at its next sample, case or replicate (ThrowIfInterrupted), unwinds, and every
-// temporary output file is removed on the way out (OutputFiles). A second signal while the
-// first is pending ends the process at once (exit 128 + signal), as a user pressing Ctrl-C
-// twice expects.
+// temporary output file is removed on the way out (OutputFiles). Later signals change
+// nothing (SIGKILL still ends the process at once, leaving its temporaries).
 #pragma once
 
 #include <stdexcept>

@@ -10,6 +10,7 @@
 #include <system_error>
 
 #include "io/input_error.hpp"
+#include "io/interrupt.hpp"
 
 namespace pmbc::io {
 namespace {
@@ -49,6 +50,10 @@ std::ostream& OutputFiles::Open(const NamedPath& output) {
 }
 
 void OutputFiles::Commit() {
+  if (PendingSignal() != 0) {
+    Discard();
+    ThrowIfInterrupted();
+  }
   for (File& f : files_) {
     f.stream.flush();
     if (!f.stream) {

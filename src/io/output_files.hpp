@@ -36,7 +36,9 @@ class OutputFiles {
   std::ostream& Open(const NamedPath& output);
 
   //! Flushes and closes every stream, then renames every temporary over its target. Throws
-  //! WriteError (every temporary removed, no target changed) when a stream failed.
+  //! WriteError (every temporary removed, no target changed) when a stream failed, and
+  //! Interrupted (the same) when a signal is pending. If a rename fails after others
+  //! succeeded (a folder made read-only during the work), the renamed files stay renamed.
   void Commit();
 
   //! Removes every temporary now, leaving the targets as they were.

@@ -199,7 +199,7 @@ TEST(Batch, InputErrorsExitWithCode2) {
   ScratchDir dir;
   auto r = RunPmbc(dir, "batch nope.toml");
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_TRUE(Contains(r.err, "cannot read study file 'nope.toml'"));
+  EXPECT_TRUE(Contains(r.err, "study 'nope.toml': cannot open for reading"));
   WriteText(dir / "bad.toml", "[study]\nseeds = [1]\n[[axis]]\nkey = \"k2\"\nvalues = [\"x\"]\n");
   r = RunPmbc(dir, "batch bad.toml");
   EXPECT_EQ(r.exit_code, 2);
@@ -211,7 +211,8 @@ TEST(Batch, InputErrorsExitWithCode2) {
   r = RunPmbc(dir,
               "batch '" + kSource + "/tests/data/study-small.toml' --db no/such/folder/x.sqlite");
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_TRUE(Contains(r.err, "cannot open results db 'no/such/folder/x.sqlite'"));
+  EXPECT_TRUE(Contains(
+      r.err, "--db 'no/such/folder/x.sqlite': the folder 'no/such/folder' does not exist"));
 }
 
 }  // namespace

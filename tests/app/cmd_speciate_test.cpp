@@ -317,7 +317,8 @@ TEST(Speciate, RejectsAMissingInputFileNamingIt) {
   ScratchDir dir;
   const RunResult r = RunPmbc(dir, "speciate --in comps.csv --out ph.csv");
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_EQ(r.err, "pmbc: error: comps.csv: cannot open for reading: No such file or directory\n");
+  EXPECT_EQ(r.err,
+            "pmbc: error: --in 'comps.csv': cannot open for reading: No such file or directory\n");
   EXPECT_TRUE(dir.WorkEntries().empty());
 }
 

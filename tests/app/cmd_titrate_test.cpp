@@ -227,7 +227,8 @@ TEST(Titrate, RejectsAnOutputFolderThatDoesNotExist) {
   ScratchDir dir;
   const RunResult r = RunPmbc(dir, "titrate --out no/such/folder/t.csv");
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_TRUE(Contains(r.err, "cannot write 'no/such/folder/t.csv'"));
+  EXPECT_TRUE(
+      Contains(r.err, "--out 'no/such/folder/t.csv': the folder 'no/such/folder' does not exist"));
   EXPECT_EQ(r.out, "");
 }
 

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <functional>
 #include <map>
+#include <ostream>
 #include <string>
 
 #include "test_util/test_util.hpp"
@@ -21,7 +22,31 @@ struct SafetyCase {
   std::string args;                              //!< pmbc's arguments, pasted into a shell line
   int exit_code = 2;                             //!< the exit code expected
   std::string message;                           //!< how standard error's first line begins
+  //! A whole shell line instead of `pmbc ARGS`, with PMBC standing for the binary (e.g.
+  //! "PMBC report r.sqlite >/dev/full"); run in a subshell so its redirections hold.
+  std::string shell = {};
 };
+
+//! gtest's printer of a case (its name and command, not its bytes).
+inline void PrintTo(const SafetyCase& c, std::ostream* os) {
+  *os << c.name << ": " << (c.shell.empty() ? "pmbc " + c.args : c.shell);
+}
+
+//! The case's name as a gtest parameter name: letters and digits, the rest as '_'.
+inline std::string SafetyCaseName(const SafetyCase& c) {
+  std::string name;
+  for (const char ch : c.name) {
+    const bool alnum =
+        (ch >= 'a' && ch <= 'z') || (ch >= 'A' && ch <= 'Z') || (ch >= '0' && ch <= '9');
+    if (alnum) {
+      name += ch;
+    } else if (!name.empty() && name.back() != '_') {
+      name += '_';
+    }
+  }
+  while (!name.empty() && name.back() == '_') name.pop_back();
+  return name;
+}
 
 //! Every entry under `root` (recursively) with its content ("<dir>", "<other>" for a FIFO
 //! or a device, the bytes of a regular file), keyed by path relative to root.
@@ -50,16 +75,35 @@ inline std::map<std::string, std::string> Snapshot(const std::filesystem::path& 
 #ifdef PMBC_EXE
 //! Runs `c` in a fresh scratch folder and checks it (gtest failures name the case).
 inline void RunSafetyCase(const SafetyCase& c) {
-  SCOPED_TRACE(c.name + ": pmbc " + c.args);
+  SCOPED_TRACE(c.name + ": " + (c.shell.empty() ? "pmbc " + c.args : c.shell));
   ScratchDir dir;
   if (c.setup) c.setup(dir);
   const auto before = Snapshot(dir.work());
-  const RunResult r = RunPmbc(dir, c.args);
+  RunResult r;
+  if (c.shell.empty()) {
+    r = RunPmbc(dir, c.args);
+  } else {
+    std::string line = c.shell;
+    for (std::size_t at = line.find("PMBC"); at != std::string::npos; at = line.find("PMBC", at)) {
+      line.replace(at, 4, "'" PMBC_EXE "'");
+      at += sizeof(PMBC_EXE) + 1;
+    }
+    r = RunInWork(dir, "(" + line + ")");
+  }
   EXPECT_EQ(r.exit_code, c.exit_code) << r.err;
-  const std::string first_line = r.err.substr(0, r.err.find('\n'));
+  // The message: the first line of standard error that is not progress ("pmbc batch: 40/400
+  // cases ...", "pmbc reproduce: ..."), i.e. the first that begins "pmbc: " or "pmbc plot: ".
+  std::string first_line;
+  for (const std::string& line : SplitLines(r.err)) {
+    if (line.rfind("pmbc: ", 0) == 0 || line.rfind("pmbc plot: ", 0) == 0) {
+      first_line = line;
+      break;
+    }
+  }
   EXPECT_EQ(first_line.rfind(c.message, 0), 0u)
-      << "standard error's first line is \"" << first_line << "\", expected it to begin with \""
-      << c.message << "\"";
+      << "standard error's message is \"" << first_line << "\", expected it to begin with \""
+      << c.message << "\"; standard error:\n"
+      << r.err;
   const auto after = Snapshot(dir.work());
   for (const auto& [path, content] : after) {
     const auto was = before.find(path);

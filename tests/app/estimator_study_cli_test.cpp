@@ -136,8 +136,9 @@ INSTANTIATE_TEST_SUITE_P(
         BadFlags{
             "PhOutside", "--mode identifiability --mid-ph 15", "--mid-ph: pH 15 is outside 0-14"},
         BadFlags{"ReplayWithoutRun", "--mode replay", "--mode replay needs --run FILE"},
-        BadFlags{
-            "ReplayMissingFile", "--mode replay --run nothere.csv", "nothere.csv: cannot open"},
+        BadFlags{"ReplayMissingFile",
+                 "--mode replay --run nothere.csv",
+                 "--run 'nothere.csv': cannot open for reading"},
         BadFlags{"ReplayNotARun",
                  "--mode replay --run notrun.csv",
                  "column 'time_s': missing from the header"},

@@ -97,14 +97,14 @@ TEST(PlotErrors, BadArgumentsExitTwoAndWriteNothing) {
   ScratchDir dir;
   ASSERT_EQ(RunPmbc(dir, "run --duration 10 --out a.csv").exit_code, 0);
   const std::vector<std::pair<std::string, std::string>> cases = {
-      {"plot missing.csv --out x.png", "cannot read 'missing.csv'"},
+      {"plot missing.csv --out x.png", "'missing.csv': cannot open for reading"},
       {"plot a.csv --kind bogus --out x.png", "invalid choice"},
       {"plot a.csv --kind blender --out x.png", "missing column(s) ph_blend"},
       {"plot a.csv --kind overlay --out x.png", "needs two or more"},
       {"plot a.csv --out x.jpg", "must name a .png"},
       {"plot a.csv", "--out"},
       {"plot a.csv --kind box --out x.png", "not an SQLite store"},
-      {"plot a.csv --out nowhere/x.png", "folder does not exist"}};
+      {"plot a.csv --out nowhere/x.png", "the folder 'nowhere' does not exist"}};
   for (const auto& [args, message] : cases) {
     SCOPED_TRACE(args);
     const auto r = RunPmbc(dir, args);
