@@ -37,11 +37,12 @@ def main():
     print(f"a million vectorised speciations (thesis's chemistry, base 0-0.1 mol/L): {million:.3f} s (aim < 1 s)")
 
     # The base case (regulatory, W89 6.1) on the thesis engine, from Python and from C++.
-    py_times = []
+    py_times, py_loop_times = [], []
     for _ in range(args.runs):
         start = time.perf_counter()
         r = pmbc.run("regulatory")
         py_times.append(time.perf_counter() - start)
+        py_loop_times.append(r.wall_time_s)
     cpp_times = []
     with tempfile.TemporaryDirectory() as tmp:
         summary = pathlib.Path(tmp) / "s.json"
@@ -51,7 +52,7 @@ def main():
             cpp_times.append(json.loads(summary.read_text())["wall_time_s"])
     py_best, cpp_best = min(py_times), min(cpp_times)
     print(f"base-case run (regulatory, thesis engine, 8999 passes): Python {py_best * 1e3:.2f} ms "
-          f"(pmbc.run, arrays and summary included; in-loop {min([r.wall_time_s]) * 1e3:.2f} ms), "
+          f"(pmbc.run, arrays and summary included; in-loop {min(py_loop_times) * 1e3:.2f} ms), "
           f"C++ {cpp_best * 1e3:.2f} ms (pmbc run --timing wall_time_s): "
           f"{100.0 * (py_best / cpp_best - 1.0):+.1f} % (aim within 10 %); best of {args.runs}")
 
