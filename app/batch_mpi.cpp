@@ -37,6 +37,7 @@
 #include "batch/runner.hpp"
 #include "batch_command.hpp"
 #include "cli_error.hpp"
+#include "io/provenance.hpp"
 #include "io/version.hpp"
 #include "progress.hpp"
 
@@ -192,6 +193,12 @@ void Coordinate(const BatchPlan& plan,
   }
 }
 
+// What every rank must share: the study's hash, pmbc's version and the code revision.
+std::string Identity(const std::string& study_hash) {
+  return study_hash + " (pmbc " PMBC_VERSION ", revision " + std::string(pmbc::io::Revision()) +
+         ")";
+}
+
 int RunRank0(const BatchConfig& cfg, int size) {
   std::optional<BatchPlan> plan;
   int code = RunReportingErrors("pmbc-mpi", [&] {
@@ -205,7 +212,7 @@ int RunRank0(const BatchConfig& cfg, int size) {
   });
   BroadcastCode(code);
   if (code != kRun) return code;
-  std::string identity = plan->study.hash + " " PMBC_VERSION;
+  std::string identity = Identity(plan->study.hash);
   BroadcastString(identity);
 
   const int workers = size - 1;
@@ -256,10 +263,11 @@ int RunWorker(const BatchConfig& cfg, int rank, int size) {
   if (code != kRun) return code;
   std::string identity;
   BroadcastString(identity);
-  if (error.empty() && st->hash + " " PMBC_VERSION != identity) {
-    error = "it read study '" + st->name + "' (hash " + st->hash +
-            ", pmbc " PMBC_VERSION "), rank 0 has " + identity +
-            ": the study file or its scenario files differ between nodes";
+  if (error.empty() && Identity(st->hash) != identity) {
+    error = "it read study '" + st->name + "' (hash " + Identity(st->hash) + "), rank 0 has " +
+            identity +
+            ": the study file or its scenario files differ between nodes, or the pmbc-mpi builds "
+            "do";
   }
   if (error.empty()) {
     Send(std::string(), 0, kTagReady);
@@ -330,7 +338,7 @@ int main(int argc, char** argv) {
                "Exit codes: 0 ok, 1 some cases failed, 2 usage or input error, 3 --compare found a "
                "moved number."};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "pmbc-mpi " PMBC_VERSION);
+  app.set_version_flag("--version", pmbc::io::VersionText("pmbc-mpi"));
   BatchConfig cfg;
   auto* sub = app.add_subcommand("batch",
                                  "Run every case of a study over the MPI ranks: rank 0 reads the "

@@ -5,6 +5,7 @@
 #include "cli_error.hpp"
 #include "commands.hpp"
 #include "io/interrupt.hpp"
+#include "io/provenance.hpp"
 #include "io/version.hpp"
 
 int main(int argc, char** argv) {
@@ -15,7 +16,7 @@ int main(int argc, char** argv) {
       "Exit codes: 0 ok, 1 a run failed numerically, 2 usage or input error, 3 batch --compare\n"
       "found a moved number (docs/errors.md)."};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "pmbc " PMBC_VERSION);
+  app.set_version_flag("--version", pmbc::io::VersionText("pmbc"));
   CommandAction action;
   AddSpeciateCommand(app, action);
   AddTitrateCommand(app, action);

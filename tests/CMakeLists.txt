@@ -27,6 +27,17 @@ pmbc_add_test_dir(app pmbc_cli)
 target_compile_definitions(app_tests PRIVATE PMBC_EXE="$<TARGET_FILE:pmbc>")
 add_dependencies(app_tests pmbc)
 
+# The build-time revision script (cmake/revision.cmake) in scratch trees: a tarball, a git
+# checkout, a dirty one; unchanged text leaves the generated file alone.
+find_package(Git QUIET)
+add_test(NAME Provenance.RevisionScript
+  COMMAND ${CMAKE_COMMAND}
+    -DSCRIPT=${PROJECT_SOURCE_DIR}/cmake/revision.cmake
+    -DTEMPLATE=${PROJECT_SOURCE_DIR}/src/io/build_info.cpp.in
+    -DWORK=${CMAKE_CURRENT_BINARY_DIR}/revision-script-test
+    -DGIT=${GIT_EXECUTABLE}
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/io/revision_script_test.cmake)
+
 # The installed package (label "install"): examples/consumer built against an install of
 # this build tree.
 add_subdirectory(install)

@@ -12,6 +12,7 @@
 
 #include "control/closed_loop.hpp"
 #include "io/atomic_file.hpp"
+#include "io/provenance.hpp"
 #include "io/version.hpp"
 #include "model/composition.hpp"
 #include "model/equilibrium.hpp"
@@ -22,6 +23,10 @@
 int main() {
   namespace model = pmbc::model;
   std::printf("pmbc %s (headers), package %s\n", PMBC_VERSION, PMBC_PACKAGE_VERSION);
+  // The build's provenance, from the installed library (the revision of the build installed).
+  std::printf("revision: %.*s (library)\n",
+              static_cast<int>(pmbc::io::Revision().size()),
+              pmbc::io::Revision().data());
 
   // The closed loop, as app/cmd_run.cpp runs it.
   const pmbc::scenario::Scenario sc = pmbc::scenario::BuiltinScenario("step");

@@ -72,6 +72,17 @@ run(version_out ${prefix}/bin/pmbc --version)
 if(NOT version_out MATCHES "${PACKAGE_VERSION}")
   message(FATAL_ERROR "pmbc --version does not print ${PACKAGE_VERSION}: ${version_out}")
 endif()
+# The revision: the installed library's (the consumer's) is the installed pmbc's.
+if(NOT version_out MATCHES "\nrevision: ([^\n]+)" )
+  message(FATAL_ERROR "pmbc --version prints no revision: ${version_out}")
+endif()
+set(revision ${CMAKE_MATCH_1})
+if(consumer_out MATCHES "\nrevision: ([^\n]+) \\(library\\)\n")
+  set(consumer_revision ${CMAKE_MATCH_1})
+endif()
+if(NOT "${consumer_revision}" STREQUAL "${revision}")
+  message(FATAL_ERROR "the consumer's revision is not pmbc's ${revision}:\n${consumer_out}")
+endif()
 
 # The IAE: the installed `pmbc run` (its defaults are the base case) against the consumer.
 run(run_out ${prefix}/bin/pmbc run)

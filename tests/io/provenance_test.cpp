@@ -1,0 +1,71 @@
+// The build's provenance (io/provenance.hpp): the revision, build type and compiler are
+// recorded, `--version`'s text names them, and the one C++ list of provenance keys is the
+// list scripts/compare-outputs.sh ignores.
+#include "io/provenance.hpp"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "io/version.hpp"
+
+namespace pmbc::io {
+namespace {
+
+std::string ReadSource(const std::string& rel) {
+  std::ifstream in(std::string(PMBC_SOURCE_DIR) + "/" + rel);
+  std::ostringstream os;
+  os << in.rdbuf();
+  return os.str();
+}
+
+TEST(Provenance, RevisionIsOneWordOfGitDescribeOrUnknown) {
+  const std::string r(Revision());
+  // `git describe --always --dirty`: a tag with -N-gHASH, or an abbreviated hash; -dirty.
+  EXPECT_TRUE(r == "unknown" || std::regex_match(r, std::regex(R"([-+._/A-Za-z0-9]+)"))) << r;
+  EXPECT_FALSE(r.empty());
+  EXPECT_FALSE(BuildType().empty());
+  EXPECT_FALSE(Compiler().empty());
+  EXPECT_EQ(Compiler().find('\n'), std::string_view::npos);
+}
+
+TEST(Provenance, VersionTextNamesTheVersionRevisionBuildTypeAndCompiler) {
+  const std::string text = VersionText("pmbc");
+  EXPECT_EQ(text,
+            "pmbc " + std::string(kVersion) + "\nrevision: " + std::string(Revision()) +
+                "\nbuild_type: " + std::string(BuildType()) +
+                "\ncompiler: " + std::string(Compiler()));
+}
+
+TEST(Provenance, EveryKeyHasAValueAndOthersAreRefused) {
+  EXPECT_EQ(kProvenanceKeys.front(), "pmbc_version");
+  for (std::string_view key : kProvenanceKeys) {
+    EXPECT_TRUE(IsProvenanceKey(key)) << key;
+    EXPECT_FALSE(ProvenanceValue(key).empty()) << key;
+  }
+  EXPECT_EQ(ProvenanceValue("revision"), Revision());
+  EXPECT_EQ(ProvenanceValue("pmbc_version"), kVersion);
+  EXPECT_FALSE(IsProvenanceKey("iae"));
+  EXPECT_THROW((void)ProvenanceValue("iae"), std::invalid_argument);
+}
+
+// The script keeps its own copy of the list (it runs without pmbc): the two must agree.
+TEST(Provenance, CompareOutputsScriptListsTheSameKeys) {
+  const std::string script = ReadSource("scripts/compare-outputs.sh");
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(script, m, std::regex(R"(\nPROVENANCE_KEYS=\(([^)]*)\))")))
+      << "no PROVENANCE_KEYS=(...) line in scripts/compare-outputs.sh";
+  std::istringstream words(m[1].str());
+  std::vector<std::string> listed;
+  for (std::string w; words >> w;) listed.push_back(w);
+  const std::vector<std::string> expected(kProvenanceKeys.begin(), kProvenanceKeys.end());
+  EXPECT_EQ(listed, expected);
+}
+
+}  // namespace
+}  // namespace pmbc::io
