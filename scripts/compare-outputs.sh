@@ -11,12 +11,17 @@
 # or when outputs.sh fails (a command exiting non-zero).
 # JSON files (*.json) are compared after dropping the provenance keys at any depth (python3's
 # json module, key order kept, every number compared as written), and their layout is checked
-# too (the raw text with the provenance members cut out); every other file byte for byte.
+# too (the raw text with the provenance members cut out). In every other text file (Markdown,
+# CSV, console output) the values of the provenance keys that the folder's own build printed
+# in console/version.stdout (`pmbc --version`: "revision: 0e28a2a", ...) read <revision> etc.
+# (a value "unknown" or "none" is not masked); the rest is compared byte for byte.
 # Needs python3 (Debian's /usr/bin/python3 or $PMBC_PYTHON), as outputs.sh does.
 set -euo pipefail
 
-# The provenance fields: which build wrote a file, not what it computed. The one list.
-PROVENANCE_KEYS=(pmbc_version)
+# The provenance fields: which build wrote a file, not what it computed. The one list of
+# this script; it must equal io::kProvenanceKeys (src/io/provenance.hpp), which a test checks
+# (Provenance.CompareOutputsScriptListsTheSameKeys).
+PROVENANCE_KEYS=(pmbc_version revision build_type compiler)
 # Files not compared (globs relative to the folder), with the reason.
 SKIP=(
   'batch.sqlite'      # wall times (timings table), thread-order page layout: compared as batch-*.json
@@ -108,6 +113,29 @@ def read(path):
         return f.read()
 
 
+def provenance_values(root):
+    """{value: <key>} of the provenance printed by the folder's `pmbc --version` (lines
+    "key: value"); values too common to mask are left out."""
+    path = os.path.join(root, "console", "version.stdout")
+    values = {}
+    if os.path.exists(path):
+        for line in read(path).decode("utf-8", "replace").splitlines():
+            k, sep, v = line.partition(": ")
+            if sep and k in keys and v.strip() and v.strip() not in ("unknown", "none"):
+                values[v.strip()] = f"<{k}>"
+    return values
+
+
+MASKS = {}
+
+
+def mask(root, text):
+    """`text` of a file of `root` with its build's provenance values masked."""
+    for value, repl in MASKS[root].items():
+        text = re.sub(r"(?<![\w.-])" + re.escape(value) + r"(?![\w-])", repl, text)
+    return text
+
+
 def files(root):
     out = set()
     for d, _, fs in os.walk(root):
@@ -136,9 +164,13 @@ def compare(rel):
         if layout(ta) != layout(tb):
             return False, "(layout only)", layout(ta), layout(tb)
         return True, "(provenance differs)", None, None
-    return False, "", ta, tb
+    ma, mb = mask(base, ta), mask(new, tb)  # Markdown, CSV, console output
+    if ma == mb:
+        return True, "(provenance differs)", None, None
+    return False, "", ma, mb
 
 
+MASKS[base], MASKS[new] = provenance_values(base), provenance_values(new)
 fa, fb = files(base), files(new)
 differs, diffs = 0, []
 for rel in sorted(fa | fb):
@@ -157,7 +189,7 @@ for rel in sorted(fa | fb):
         if ta is not None and len(diffs) < shown:
             diffs.append((rel, ta, tb))
 for rel, ta, tb in diffs:
-    print(f"\n--- diff {rel} (base vs new{', provenance dropped' if rel.endswith('.json') else ''}):")
+    print(f"\n--- diff {rel} (base vs new, provenance {'dropped' if rel.endswith('.json') else 'masked'}):")
     d = difflib.unified_diff(ta.splitlines(), tb.splitlines(), "base/" + rel, "new/" + rel, lineterm="", n=1)
     for i, line in enumerate(d):
         if i >= lines:

@@ -82,7 +82,8 @@ STEPS=(
   "plot-split             pmbc plot @/run-ramp-computed.csv --kind split --out @/plot-split.png"
   "plot-overlay           pmbc plot @/run.csv @/run-exact.csv @/run-ida.csv --kind overlay --labels thesis,exact,ida --out @/plot-overlay.png"
   "plot-box               pmbc plot @/batch.sqlite --kind box --measure iae --by coordinates --out @/plot-box.png"
-  # the command line itself
+  # the command line itself (version: the provenance compare-outputs.sh masks in text files)
+  "version                pmbc --version"
   "help                   pmbc --help"
 )
 for c in run replay batch report estimate estimator-study speciate titrate reproduce scenario-keys plot; do
