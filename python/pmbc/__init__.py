@@ -25,6 +25,7 @@ from ._pmbc import (  # noqa: F401
     ReplayResult,
     RunResult,
     StudyResults,
+    __revision__,
     __version__,
     adapt_par,
     describe,

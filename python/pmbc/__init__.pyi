@@ -9,6 +9,7 @@ ArrayLike = npt.ArrayLike
 Array = npt.NDArray[np.float64]
 
 __version__: str
+__revision__: str  # the code revision it was built from (git describe), "unknown" outside git
 BUILTIN_SCENARIOS: tuple[str, str, str]
 
 class InputError(ValueError):
@@ -117,8 +118,9 @@ class StudyResults:
     def to_pandas(self) -> Any: ...
 
 def run_study(study: str | PathLike[str], *, db: str | PathLike[str] = ":memory:", jobs: int = 1,
-              retry_failed: bool = False) -> StudyResults:
-    """`pmbc batch STUDY --db DB --jobs N`: runs the cases not yet in db; returns the db."""
+              retry_failed: bool = False, allow_mixed_revisions: bool = False) -> StudyResults:
+    """`pmbc batch STUDY --db DB --jobs N`: runs the cases not yet in db; returns the db.
+    A db holding another code revision's results is refused unless allow_mixed_revisions."""
 def read_results(db: str | PathLike[str]) -> StudyResults: ...
 def describe(x: ArrayLike, level: float = 0.95) -> dict[str, float]:
     """{n, mean, sd, half_width, low, high}: the report's statistics."""

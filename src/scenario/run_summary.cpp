@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "io/version.hpp"
+#include "io/provenance.hpp"
 
 namespace pmbc::scenario {
 
@@ -43,6 +43,11 @@ nlohmann::ordered_json Number(double v) {
 
 }  // namespace
 
+void AddProvenance(nlohmann::ordered_json& j) {
+  for (std::string_view key : io::kProvenanceKeys)
+    j[std::string(key)] = std::string(io::ProvenanceValue(key));
+}
+
 nlohmann::ordered_json FailureJson(const model::EngineFailureInfo& f, bool blender) {
   nlohmann::ordered_json state;
   state["midpoint"] = VesselJson(f.state.mixers[0]);
@@ -67,7 +72,7 @@ nlohmann::ordered_json SummaryJson(const std::string& scenario_source,
                                    const control::ClosedLoopSummary& s,
                                    const model::EngineFailureInfo* failure) {
   nlohmann::ordered_json j;
-  j["pmbc_version"] = PMBC_VERSION;
+  AddProvenance(j);
   j["status"] = failure ? "failed" : "ok";
   if (failure) j["failure"] = FailureJson(*failure, sc.options.plant.blender);
   j["scenario"] = sc.name;
@@ -138,7 +143,7 @@ nlohmann::ordered_json ReplaySummaryJson(const std::string& inputs,
                                          bool blender,
                                          const model::EngineFailureInfo* failure) {
   nlohmann::ordered_json j;
-  j["pmbc_version"] = PMBC_VERSION;
+  AddProvenance(j);
   j["status"] = failure ? "failed" : "ok";
   if (failure) j["failure"] = FailureJson(*failure, blender);
   j["engine"] = model::ToString(kind);

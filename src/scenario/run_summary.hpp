@@ -13,6 +13,10 @@
 
 namespace pmbc::scenario {
 
+//! Sets the provenance members of `j` (io::kProvenanceKeys: pmbc_version, revision,
+//! build_type, compiler), in that order: every summary JSON begins with them.
+void AddProvenance(nlohmann::ordered_json& j);
+
 //! The engine's counters for the summary (the IDA ones for the ida engine only).
 nlohmann::ordered_json EngineCountersJson(const model::EngineStats& e, model::EngineKind kind);
 

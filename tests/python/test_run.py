@@ -88,3 +88,13 @@ def test_to_pandas():
     pd = pytest.importorskip("pandas")
     df = pmbc.run("step", duration_s=60.0).to_pandas()
     assert isinstance(df, pd.DataFrame) and "ph_out" in df.columns
+
+
+def test_revision_is_the_command_lines(pmbc_cli):
+    """pmbc.__revision__, the summaries' "revision" and `pmbc --version` name one build."""
+    lines = pmbc_cli("--version").stdout.splitlines()
+    assert lines[0] == f"pmbc {pmbc.__version__}"
+    assert f"revision: {pmbc.__revision__}" in lines
+    r = pmbc.run("step", duration_s=60.0)
+    assert r.summary["revision"] == pmbc.__revision__
+    assert list(r.summary)[:4] == ["pmbc_version", "revision", "build_type", "compiler"]
