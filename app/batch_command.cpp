@@ -35,6 +35,9 @@ void AddBatchFlags(CLI::App& sub, BatchConfig& cfg, bool threads) {
   sub.add_flag("--retry-failed",
                cfg.retry_failed,
                "drop the failed cases stored in --db and run them again");
+  sub.add_flag("--allow-mixed-revisions",
+               cfg.allow_mixed_revisions,
+               "resume a --db holding results of another code revision (each row keeps its own)");
   sub.add_flag(
       "--list", cfg.list, "print the study's cases as CSV (id, coordinates, seed) and run nothing");
   sub.add_option(
@@ -90,8 +93,13 @@ void OpenBatchDb(BatchPlan& plan) {
   const batch::Study& st = plan.study;
   plan.db_name = cfg.db.empty() ? "memory (no --db)" : cfg.db;
   plan.db = std::make_unique<batch::ResultsDb>(cfg.db.empty() ? ":memory:" : cfg.db);
-  batch::ResumePlan resume = batch::ResumeStudy(
-      *plan.db, st, cfg.db, cfg.study, cfg.retry_failed, "give a new --db to start afresh");
+  batch::ResumePlan resume =
+      batch::ResumeStudy(*plan.db,
+                         st,
+                         cfg.db,
+                         cfg.study,
+                         batch::ResumeOptions{.retry_failed = cfg.retry_failed,
+                                              .allow_mixed_revisions = cfg.allow_mixed_revisions});
   plan.record = std::move(resume.record);
   plan.retried = resume.retried;
   plan.todo = std::move(resume.todo);
@@ -150,8 +158,13 @@ int ReportBatch(BatchPlan& plan, double wall_s) {
   if (plan.golden) {
     const batch::Comparison cmp = batch::CompareGolden(design, rows, *plan.golden, plan.tolerances);
     std::cout << "pmbc batch: compared " << cmp.golden_cases << " golden cases ("
-              << cmp.compared_numbers << " values) from " << plan.cfg.compare << " within "
-              << plan.tolerances.Text() << ": " << cmp.moved.size() << " moved";
+              << cmp.compared_numbers << " values) from " << plan.cfg.compare;
+    if (!cmp.golden_revisions.empty()) {
+      std::cout << " (made by code "
+                << (cmp.golden_revisions.size() == 1 ? "revision " : "revisions ")
+                << batch::RevisionsText(cmp.golden_revisions) << ")";
+    }
+    std::cout << " within " << plan.tolerances.Text() << ": " << cmp.moved.size() << " moved";
     if (cmp.not_in_golden > 0)
       std::cout << "; " << cmp.not_in_golden << " cases of the study are not in it";
     if (ran < st.cases.size()) {

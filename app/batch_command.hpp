@@ -26,6 +26,7 @@ struct BatchConfig {
   int jobs = 1;  //!< threads (the threaded runner only)
   std::string progress = "auto";
   bool retry_failed = false;
+  bool allow_mixed_revisions = false;  //!< resume a db holding another revision's results
   bool list = false;
   std::string compare;
   std::string tolerance = "default=rel:1e-9";

@@ -122,6 +122,9 @@ void AddReproduceCommand(CLI::App& app, CommandAction& action) {
   sub->add_option("--db-dir",
                   cfg->options.db_dir,
                   "keep the results dbs in this folder (and resume from them); default: in memory");
+  sub->add_flag("--allow-mixed-revisions",
+                cfg->options.allow_mixed_revisions,
+                "resume --db-dir dbs holding results of another code revision");
   sub->add_option("--progress", cfg->progress, "auto, bar, lines or none (standard error)")
       ->capture_default_str();
   sub->callback([cfg, &action] { action = [cfg] { return RunReproduce(*cfg); }; });

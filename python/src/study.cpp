@@ -33,7 +33,7 @@ py::dict Columns(PyResults& r) {
   const py::module_ np = py::module_::import("numpy");
   const py::module_ json = py::module_::import("json");
   py::dict out;
-  py::list case_id, label, rng, error, status;
+  py::list case_id, label, rng, error, status, revision;
   std::vector<double> case_index, seed_index, seed;
   // The coordinates, in the design's order, each a column of labels.
   std::vector<std::string> coordinate_names;
@@ -56,6 +56,7 @@ py::dict Columns(PyResults& r) {
     rng.append(row.rng);
     status.append(row.ok ? "ok" : "failed");
     error.append(row.error);
+    revision.append(row.revision);
     const py::dict coords = json.attr("loads")(row.coordinates);
     for (std::size_t k = 0; k < coordinate_names.size(); ++k) {
       const py::str name(coordinate_names[k]);
@@ -80,6 +81,7 @@ py::dict Columns(PyResults& r) {
   out["rng"] = strings(rng);
   out["status"] = strings(status);
   out["error"] = strings(error);
+  out["revision"] = strings(revision);  // the code revision of each row ("" = not recorded)
   for (std::size_t k = 0; k < measures.size(); ++k)
     out[py::str(measures[k].name)] = ToArray(values[k]);
   return out;
@@ -88,7 +90,8 @@ py::dict Columns(PyResults& r) {
 PyResults RunStudy(const std::filesystem::path& study_file,
                    const std::filesystem::path& db_file,
                    int jobs,
-                   bool retry_failed) {
+                   bool retry_failed,
+                   bool allow_mixed_revisions) {
   const std::string study_path = study_file.string();
   const std::string db_path = db_file.string();
   if (jobs < 1 || jobs > 256) {
@@ -97,8 +100,15 @@ PyResults RunStudy(const std::filesystem::path& study_file,
   const batch::Study st = batch::LoadStudyFile(study_path);
   PyResults r{std::make_unique<batch::ResultsDb>(db_path)};
   const std::string db_name = db_path == ":memory:" ? "memory (no db)" : db_path;
-  const batch::ResumePlan plan = batch::ResumeStudy(
-      *r.db, st, db_name, study_path, retry_failed, "give a new db to start afresh");
+  const batch::ResumePlan plan =
+      batch::ResumeStudy(*r.db,
+                         st,
+                         db_name,
+                         study_path,
+                         batch::ResumeOptions{.retry_failed = retry_failed,
+                                              .allow_mixed_revisions = allow_mixed_revisions,
+                                              .remedy = "give a new db to start afresh",
+                                              .allow_mixed = "allow_mixed_revisions=True"});
   {
     py::gil_scoped_release release;
     (void)batch::RunStudyCases(st, plan.todo, jobs, *r.db);
@@ -168,12 +178,14 @@ void BindStudy(py::module_& m) {
   m.def("run_study",
         &RunStudy,
         "Runs the cases of a study file (studies/*.toml) not yet in `db` on `jobs` threads, as\n"
-        "`pmbc batch STUDY --db DB --jobs N` (resumes a db of the same study), and returns the db.",
+        "`pmbc batch STUDY --db DB --jobs N` (resumes a db of the same study and code revision,\n"
+        "or of any revision with allow_mixed_revisions=True), and returns the db.",
         arg("study"),
         py::kw_only(),
         arg("db") = ":memory:",
         arg("jobs") = 1,
-        arg("retry_failed") = false);
+        arg("retry_failed") = false,
+        arg("allow_mixed_revisions") = false);
   m.def(
       "read_results",
       [](const std::filesystem::path& path) {

@@ -7,6 +7,7 @@
 
 #include "io/atomic_file.hpp"
 #include "io/input_error.hpp"
+#include "io/provenance.hpp"
 #include "scenario/measures.hpp"
 
 namespace pmbc::batch {
@@ -109,6 +110,7 @@ Comparison CompareGolden(const ReportDesign& design,
   std::vector<std::pair<std::size_t, std::size_t>>
       measure_cols;  // (golden column, scenario::Measures() index)
   for (std::size_t k = 0; k < scenario::Measures().size(); ++k) {
+    if (io::IsProvenanceKey(scenario::Measures()[k].name)) continue;  // never compared
     if (auto c = golden.FindColumn(scenario::Measures()[k].name)) {
       measure_cols.emplace_back(*c, k);
       cmp.measures.push_back(scenario::Measures()[k].name);
@@ -122,8 +124,10 @@ Comparison CompareGolden(const ReportDesign& design,
   std::map<std::string, const ResultRow*> by_key;
   for (const ResultRow& r : rows)
     by_key[Key(RowCoordinates(design, r), std::to_string(r.seed))] = &r;
+  const auto revision_col = golden.FindColumn("revision");
   std::set<std::string> seen;
   for (const io::CsvRow& g : golden.rows) {
+    if (revision_col) cmp.golden_revisions[g.cells[*revision_col]] += 1;
     std::vector<std::string> coords;
     for (std::size_t c : coord_col) coords.push_back(g.cells[c]);
     const std::string seed = g.cells[seed_col];

@@ -3,6 +3,7 @@
 // "iae=abs:1e-3,default=rel:1e-9". [docs/batch.md]
 #pragma once
 
+#include <cstdint>
 #include <map>
 #include <string>
 #include <vector>
@@ -56,9 +57,14 @@ struct Comparison {
   int not_in_golden = 0;              //!< cases of the study without a golden row (not compared)
   std::vector<std::string> measures;  //!< the measures compared (golden columns)
   std::vector<Moved> moved;
+  //! The code revisions that made the golden rows (its "revision" column; "" = empty cell),
+  //! with their counts; empty when the file has no such column. Never compared.
+  std::map<std::string, std::int64_t> golden_revisions;
 };
 
-//! Compares `rows` with `golden`, matching rows by their coordinates and seed. Throws
+//! Compares `rows` with `golden`, matching rows by their coordinates and seed; the golden
+//! file's provenance columns (io::kProvenanceKeys: pmbc_version, revision) are read, never
+//! compared. Throws
 //! InputError when the golden file lacks a coordinate column, the seed column or every
 //! measure column, or holds a case twice.
 Comparison CompareGolden(const ReportDesign& design,

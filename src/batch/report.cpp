@@ -8,6 +8,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "batch/resume.hpp"
 #include "batch/stats.hpp"
 #include "io/atomic_file.hpp"
 #include "io/csv.hpp"
@@ -168,6 +169,7 @@ std::string PerCaseCsv(const ReportDesign& design,
   for (const char* c : {"seed_index", "seed", "rng", "status"}) header.push_back(c);
   for (const std::string& m : measures) header.push_back(m);
   header.push_back("error");
+  for (const char* c : {"pmbc_version", "revision"}) header.push_back(c);  // provenance: last
   std::ostringstream os;
   io::WriteCsvRow(os, header);
   std::vector<std::size_t> idx;
@@ -185,6 +187,8 @@ std::string PerCaseCsv(const ReportDesign& design,
     std::replace(err.begin(), err.end(), '\n', ' ');
     std::replace(err.begin(), err.end(), '\r', ' ');
     cells.push_back(err);
+    cells.push_back(r.pmbc_version);
+    cells.push_back(r.revision);
     io::WriteCsvRow(os, cells);
   }
   return os.str();
@@ -250,9 +254,11 @@ std::string Report(const ReportDesign& design,
     }
   }
   int ok = 0, failed = 0;
+  std::map<std::string, std::int64_t> revisions;  // the code revisions the rows came from
   for (std::size_t i = 0; i < rows.size(); ++i) {
     const ResultRow& r = rows[i];
     (r.ok ? ok : failed) += 1;
+    revisions[r.revision] += 1;
     std::vector<std::size_t> rank;
     std::vector<std::string> key;
     for (int c : by) {
@@ -315,7 +321,11 @@ std::string Report(const ReportDesign& design,
   os << "# Study " << design.name << "\n\n"
      << rows.size() << " of " << design.case_count << " cases stored (" << ok << " ok, " << failed
      << " failed); " << design.seeds.size() << " seeds (" << design.rng << "): " << seeds
-     << "; pmbc " << design.pmbc_version << ".\n\n"
+     << "; pmbc " << design.pmbc_version;
+  if (!revisions.empty())
+    os << ", code " << (revisions.size() == 1 ? "revision " : "revisions ")
+       << RevisionsText(revisions);
+  os << ".\n\n"
      << "Per group: n cases, mean, sample standard deviation (n - 1) and the 95 % Student t "
         "interval of the mean"
      << " over seeds; failed cases are left out.";

@@ -52,7 +52,9 @@ std::string Report(const ReportDesign& design,
                    const ReportOptions& options);
 
 //! One CSV row per case, ordered by case_index: case_id, case_index, the coordinates,
-//! seed_index, seed, rng, status, the measures, error (commas in it become ';').
+//! seed_index, seed, rng, status, the measures, error (commas in it become ';'), and the
+//! provenance of the row: pmbc_version and revision (the code revision that computed it,
+//! empty when not recorded).
 std::string PerCaseCsv(const ReportDesign& design,
                        const std::vector<ResultRow>& rows,
                        const std::vector<std::string>& measures);

@@ -13,7 +13,10 @@ namespace pmbc::batch {
 namespace {
 
 constexpr int kApplicationId = 0x706d6263;  // "pmbc"
-constexpr int kSchemaVersion = 1;
+// 2: the results' revision column. A version 1 db is read as it is and given the column
+// when a result is stored (AddRevisionColumn).
+constexpr int kSchemaVersion = 2;
+constexpr int kOldestSchemaVersion = 1;
 
 std::string Shortest(double v) {
   char buf[64];
@@ -135,11 +138,12 @@ ResultsDb::ResultsDb(const std::string& path, bool read_only) : path_(path) {
       throw io::InputError(path +
                            ": an SQLite db, but not one of pmbc's results dbs; give another --db");
     }
-    if (tables > 0 && version != kSchemaVersion) {
+    if (tables > 0 && (version < kOldestSchemaVersion || version > kSchemaVersion)) {
       throw io::InputError(path + ": a pmbc results db of schema version " +
                            std::to_string(version) + ", this pmbc writes version " +
                            std::to_string(kSchemaVersion) + "; give a new --db");
     }
+    has_revision_ = tables == 0 || version >= 2;
     if (read_only) {
       if (tables == 0) throw io::InputError(path + ": not a pmbc results db (it has no tables)");
       return;
@@ -176,7 +180,8 @@ ResultsDb::ResultsDb(const std::string& path, bool read_only) : path_(path) {
           MeasureColumnsSql() +
           ",\n"
           "  settings TEXT NOT NULL,\n"
-          "  summary TEXT)");
+          "  summary TEXT,\n"
+          "  revision TEXT)");  // last, where ALTER TABLE puts it in a version 1 db
       Exec(
           "CREATE TABLE IF NOT EXISTS timings (\n"
           "  case_id TEXT PRIMARY KEY REFERENCES results (case_id),\n"
@@ -269,8 +274,9 @@ void ResultsDb::Insert(const ResultRow& r, const TimingRow& t) {
     cols += ", " + m.name;
     marks += ", ?";
   }
-  cols += ", settings, summary";
-  marks += ", ?, ?";
+  cols += ", settings, summary, revision";
+  marks += ", ?, ?, ?";
+  AddRevisionColumn();
   Exec("BEGIN IMMEDIATE");
   try {
     Statement s(db_, "INSERT OR IGNORE INTO results (" + cols + ") VALUES (" + marks + ")", path_);
@@ -297,6 +303,7 @@ void ResultsDb::Insert(const ResultRow& r, const TimingRow& t) {
     }
     s.Bind(i++, r.settings);
     s.BindOrNull(i++, r.summary);
+    s.BindOrNull(i++, r.revision);
     s.Step();
     if (sqlite3_changes(db_) == 1) {
       Statement ts(db_,
@@ -340,7 +347,7 @@ std::vector<ResultRow> ResultsDb::ReadResults() {
       "case_id, case_index, case_label, coordinates, seed_index, seed, rng, status, error, "
       "pmbc_version";
   for (const scenario::Measure& m : ms) cols += ", " + m.name;
-  cols += ", settings, summary";
+  cols += ", settings, summary, " + std::string(RevisionColumn());
   Statement s(db_, "SELECT " + cols + " FROM results ORDER BY case_index", path_);
   std::vector<ResultRow> rows;
   while (s.Step()) {
@@ -364,6 +371,7 @@ std::vector<ResultRow> ResultsDb::ReadResults() {
     }
     r.settings = s.Text(i++);
     r.summary = s.Text(i++);
+    r.revision = s.Text(i++);
     rows.push_back(std::move(r));
   }
   return rows;
@@ -398,6 +406,35 @@ std::string ResultsDb::DumpResults() {
     out += "--\n";
   }
   return out;
+}
+
+std::map<std::string, std::int64_t> ResultsDb::RevisionCounts() {
+  const std::string col = RevisionColumn();
+  Statement s(
+      db_, "SELECT " + col + " AS rev, count(*) FROM results GROUP BY rev ORDER BY rev", path_);
+  std::map<std::string, std::int64_t> counts;
+  while (s.Step()) counts[s.Text(0)] += s.Int(1);
+  return counts;
+}
+
+void ResultsDb::AddRevisionColumn() {
+  if (has_revision_) return;
+  Exec("BEGIN IMMEDIATE");
+  try {
+    bool present = false;  // another batch on the same db may have added it since the open
+    {
+      Statement s(
+          db_, "SELECT count(*) FROM pragma_table_info('results') WHERE name = 'revision'", path_);
+      present = s.Step() && s.Int(0) > 0;
+    }
+    if (!present) Exec("ALTER TABLE results ADD COLUMN revision TEXT");
+    Exec("PRAGMA user_version = " + std::to_string(kSchemaVersion));
+    Exec("COMMIT");
+  } catch (...) {
+    sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
+    throw;
+  }
+  has_revision_ = true;
 }
 
 std::vector<TimingRow> ResultsDb::ReadTimings() {

@@ -1,13 +1,17 @@
 // The results store of `pmbc batch`: an SQLite file with three tables (docs/batch.md):
 //   study    one row: the study's name, hash, design and text, and the pmbc version;
 //   results  one row per case, only deterministic values: the case's coordinates, seed,
-//            status, every measure of the summary, every setting and the summary JSON;
+//            status, every measure of the summary, every setting and the summary JSON,
+//            and the code revision that computed it (io::Revision());
 //   timings  one row per case: wall, CPU and simulated plant time (not reproducible).
 // Each result is written in one transaction (results and timings rows together), so a
-// batch killed at any instant leaves only whole rows.
+// batch killed at any instant leaves only whole rows. Schema version 2; a db of version 1
+// (before the revision column) opens too, its rows read with an unrecorded revision (""),
+// and gets the column (NULL in the old rows) when a result is next stored in it.
 #pragma once
 
 #include <cstdint>
+#include <map>
 #include <memory>
 #include <optional>
 #include <set>
@@ -44,6 +48,7 @@ struct ResultRow {
   std::vector<std::optional<double>> measures;  //!< in scenario::Measures() order; nullopt = NULL
   std::string settings;                         //!< JSON: every setting of the run
   std::string summary;                          //!< the summary JSON ("" = NULL when failed)
+  std::string revision;  //!< the code revision that computed it ("" = not recorded: NULL)
 };
 
 //! One timings row.
@@ -83,6 +88,12 @@ class ResultsDb {
   //! The results table as text, ordered by case_id, every column with its storage type
   //! and exact value (REAL as shortest round-trip text): equal dumps mean equal tables.
   [[nodiscard]] std::string DumpResults();
+  //! How many results rows each code revision computed ("" for rows without one, stored
+  //! before the db had the column), ordered by revision.
+  [[nodiscard]] std::map<std::string, std::int64_t> RevisionCounts();
+  //! Adds the revision column to a db of schema version 1 (NULL in its rows) and makes it
+  //! version 2; nothing for a db that has it. Insert calls it.
+  void AddRevisionColumn();
   //! The timings rows (case_id, wall_s, cpu_s, plant_s), ordered by case_id.
   [[nodiscard]] std::vector<TimingRow> ReadTimings();
 
@@ -91,8 +102,11 @@ class ResultsDb {
  private:
   ResultsDb(const std::string& path, bool read_only);
   void Exec(const std::string& sql);
+  //! "revision" when the results table has the column, else "NULL" (a version 1 db).
+  const char* RevisionColumn() const { return has_revision_ ? "revision" : "NULL"; }
   std::string path_;
   sqlite3* db_ = nullptr;
+  bool has_revision_ = true;
 };
 
 }  // namespace pmbc::batch

@@ -21,6 +21,7 @@
 
 #include "control/closed_loop.hpp"
 #include "io/interrupt.hpp"
+#include "io/provenance.hpp"
 #include "io/version.hpp"
 #include "model/random.hpp"
 #include "scenario/measures.hpp"
@@ -45,7 +46,7 @@ std::string CoordinatesJson(const StudyPoint& p) {
 // The wire format of a CaseOutcome: a version byte, then every field in WireFields' order.
 // Integers are 8 bytes little-endian (two's complement), doubles their IEEE 754 bits as such
 // an integer, strings a length and their bytes, optionals a presence byte and the value.
-constexpr unsigned char kWireVersion = 1;
+constexpr unsigned char kWireVersion = 2;  // 2: the revision field
 
 class Writer {
  public:
@@ -149,6 +150,7 @@ void WireFields(Io& io, Outcome& o) {
   io.Measures(r.measures);
   io.Text(r.settings);
   io.Text(r.summary);
+  io.Text(r.revision);
   auto& t = o.timing;
   io.Text(t.case_id);
   io.Real(t.wall_s);
@@ -172,6 +174,7 @@ CaseOutcome RunCase(const Study& st, const StudyCase& c, int worker, int jobs) {
   r.seed = st.seeds[static_cast<std::size_t>(c.seed_index)];
   r.rng = model::ToString(st.rng);
   r.pmbc_version = PMBC_VERSION;
+  r.revision = std::string(io::Revision());
   const auto wall0 = std::chrono::steady_clock::now();
   const double cpu0 = ThreadCpuSeconds();
   try {

@@ -14,6 +14,7 @@
 
 #include "batch/study_settings.hpp"
 #include "io/input_error.hpp"
+#include "io/provenance.hpp"
 #include "scenario/measures.hpp"
 
 namespace pmbc::batch {
@@ -60,7 +61,8 @@ bool ReservedName(const std::string& name) {
                                                  "summary",
                                                  "coordinates",
                                                  "scenario_base"};
-  return reserved.count(name) > 0 || scenario::FindMeasure(name) != nullptr;
+  return reserved.count(name) > 0 || io::IsProvenanceKey(name) ||
+         scenario::FindMeasure(name) != nullptr;
 }
 
 void CheckKeys(const toml::table& t,

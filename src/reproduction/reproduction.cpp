@@ -123,7 +123,13 @@ detail::StudyData RunStudy(const std::string& text,
   const batch::Study st = batch::ParseStudy(text, source, folder);
   batch::ResultsDb db(db_path.empty() ? ":memory:" : db_path);
   const std::vector<const batch::StudyCase*> todo =
-      batch::ResumeStudy(db, st, db_path, source, false, "remove it or give another --db-dir").todo;
+      batch::ResumeStudy(db,
+                         st,
+                         db_path,
+                         source,
+                         batch::ResumeOptions{.allow_mixed_revisions = o.allow_mixed_revisions,
+                                              .remedy = "remove it or give another --db-dir"})
+          .todo;
   log << "pmbc reproduce: " << st.name << ": " << st.cases.size() << " cases, " << todo.size()
       << " to run\n"
       << std::flush;

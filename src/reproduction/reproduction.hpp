@@ -23,7 +23,8 @@ struct ReproduceOptions {
   std::uint64_t master = 1;                //!< batch::SplitMix64 master of the PCG64 seeds
   std::vector<std::string> engines = {"thesis", "exact"};  //!< engines of the PCG64 part
   int jobs = 1;                                            //!< threads [-]
-  std::string db_dir;  //!< keep (and resume) the results dbs here; "" = memory
+  std::string db_dir;                  //!< keep (and resume) the results dbs here; "" = memory
+  bool allow_mixed_revisions = false;  //!< resume dbs holding another code revision's results
   //! Called before each study's cases run, with how many will run; returns the callback told
   //! of each stored result (the command line's progress bar). Empty: no progress.
   std::function<batch::ProgressCallback(int total)> progress;

@@ -141,11 +141,23 @@ TEST(Report, PerCaseCsvHasOneRowPerCase) {
                                       "status",
                                       "iae",
                                       "passes",
-                                      "error"}));
+                                      "error",
+                                      "pmbc_version",
+                                      "revision"}));
   ASSERT_EQ(t.rows.size(), 8u);
   EXPECT_EQ(t.rows[7].cells,
-            (std::vector<std::string>{
-                "case7", "7", "b", "3", "14", "qbasic", "failed", "", "", "diverged; badly"}));
+            (std::vector<std::string>{"case7",
+                                      "7",
+                                      "b",
+                                      "3",
+                                      "14",
+                                      "qbasic",
+                                      "failed",
+                                      "",
+                                      "",
+                                      "diverged; badly",
+                                      PMBC_VERSION,
+                                      ""}));  // revision: none written, stored NULL
   EXPECT_EQ(t.rows[1].cells[7], "2");
 }
 

@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "io/provenance.hpp"
 #include "io/version.hpp"
 #include "test_util/test_util.hpp"
 
@@ -60,7 +61,11 @@ TEST(Reproduce, ReducedStudiesWriteThePage) {
   EXPECT_FALSE(Contains(page, "once it is merged"));
   EXPECT_TRUE(Contains(page, "(`src/reproduction/thesis_values.cpp`, printed in the appendix)"));
   EXPECT_TRUE(Contains(page, "--thesis-seeds 747,137"));
-  EXPECT_TRUE(Contains(page, "(pmbc " PMBC_VERSION ")"));
+  // The page records the code revision that made it (and, its results all being this
+  // run's, no other).
+  EXPECT_TRUE(Contains(
+      page, "(pmbc " PMBC_VERSION ", code revision " + std::string(pmbc::io::Revision()) + ")"));
+  EXPECT_FALSE(Contains(page, "their results computed by code revisions"));
   // The thesis's numbers are on the page: a Table 6.4 row, a Table 6.5 cell beside pmbc's,
   // and the seeds the reduced run left out show no pmbc figure.
   EXPECT_TRUE(

@@ -55,6 +55,7 @@ CaseOutcome Awkward() {
                     499.3507605655497};
   o.row.settings = std::string(70000, 'x');  // longer than any 16-bit length
   o.row.summary = "";
+  o.row.revision = "v0.1.0-12-g0e28a2a-dirty";
   o.timing.case_id = o.row.case_id;
   o.timing.wall_s = 0.004321;
   o.timing.cpu_s = 1.0 / 3.0;
@@ -84,6 +85,7 @@ TEST(EncodeOutcome, DecodesToEveryFieldExactly) {
   EXPECT_TRUE(std::signbit(*d.row.measures[1]));
   EXPECT_EQ(d.row.settings, o.row.settings);
   EXPECT_EQ(d.row.summary, o.row.summary);
+  EXPECT_EQ(d.row.revision, o.row.revision);
   EXPECT_EQ(d.timing.case_id, o.timing.case_id);
   EXPECT_EQ(Bits(d.timing.wall_s), Bits(o.timing.wall_s));
   EXPECT_EQ(Bits(d.timing.cpu_s), Bits(o.timing.cpu_s));
@@ -125,10 +127,10 @@ TEST(DecodeOutcome, RefusesBytesCutShortOrTooLongOrOfAnotherVersion) {
         << e.what();
   }
   std::string other = bytes;
-  other[0] = 2;
+  other[0] = 1;  // before the revision field
   try {
     (void)DecodeOutcome(other);
-    ADD_FAILURE() << "wire version 2 was accepted";
+    ADD_FAILURE() << "wire version 1 was accepted";
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("every rank must run the same pmbc-mpi"),
               std::string::npos)
