@@ -1,7 +1,11 @@
 // docs/errors.md's tables (bad input, numerical failures) are what the program does: each row's
 // command, run in a scratch folder holding a copy of tests/data/errors, exits with the row's
-// code, prints the row's first line on standard error, and leaves no file behind.
+// code, prints the row's first line on standard error, and leaves no file behind. Files a
+// row needs that cannot be stored (a results db holds this build's version and its study's
+// hash) are made before its command runs (Fixtures); "<revision>" in a message stands for
+// this build's code revision.
 #include <gtest/gtest.h>
+#include <sqlite3.h>
 
 #include <algorithm>
 #include <filesystem>
@@ -9,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "io/provenance.hpp"
 #include "test_util/test_util.hpp"
 
 namespace pmbc::app {
@@ -40,6 +45,37 @@ std::vector<std::string> Cells(const std::string& line) {
     }
   }
   return cells;
+}
+
+// A file a row's command may name, made in the scratch folder before it runs.
+struct Fixture {
+  std::string path;  //!< relative to the scratch folder
+  void (*make)(const test::ScratchDir& dir, const std::string& path);
+};
+
+// A results db of tests/data/errors/study-one.toml whose row another revision computed.
+void MakeMixedRevisionsDb(const test::ScratchDir& dir, const std::string& path) {
+  const auto r = test::RunPmbc(
+      dir, "batch tests/data/errors/study-one.toml --db " + path + " --progress none");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  sqlite3* h = nullptr;
+  ASSERT_EQ(sqlite3_open((dir / path).c_str(), &h), SQLITE_OK);
+  EXPECT_EQ(sqlite3_exec(h, "UPDATE results SET revision = '1234abc'", nullptr, nullptr, nullptr),
+            SQLITE_OK);
+  sqlite3_close(h);
+}
+
+const std::vector<Fixture>& Fixtures() {
+  static const std::vector<Fixture> f = {
+      {"tests/data/errors/mixed-revisions.sqlite", MakeMixedRevisionsDb}};
+  return f;
+}
+
+std::string WithRevision(std::string message) {
+  const std::string mark = "<revision>";
+  for (auto at = message.find(mark); at != std::string::npos; at = message.find(mark, at))
+    message.replace(at, mark.size(), io::Revision());
+  return message;
 }
 
 std::vector<Row> ErrorRows() {
@@ -75,11 +111,14 @@ TEST(ErrorsDoc, EveryRowIsWhatThePmbcBinaryDoes) {
     fs::create_directories(dir / "tests" / "data");
     fs::copy(fs::path(PMBC_SOURCE_DIR) / "tests" / "data" / "errors",
              dir / "tests" / "data" / "errors");
+    for (const Fixture& f : Fixtures()) {
+      if (row.command.find(f.path) != std::string::npos) f.make(dir, f.path);
+    }
     const auto r = test::RunPmbc(dir, row.command);
     EXPECT_EQ(r.exit_code, row.exit_code);
     const auto lines = test::SplitLines(r.err);
     ASSERT_FALSE(lines.empty());
-    EXPECT_EQ(lines.front(), row.message);
+    EXPECT_EQ(lines.front(), WithRevision(row.message));
     EXPECT_EQ(dir.WorkEntries(), std::vector<std::string>{"tests"});
   }
 }
