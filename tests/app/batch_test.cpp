@@ -44,9 +44,10 @@ TEST(Batch, Table65GivesTheSameResultsTableWithOneAndTwoJobs) {
       one.out, "study table-6-5: 20 cases (5 settings x seeds 137, 747, 274, 3117, qbasic)"));
   EXPECT_TRUE(Contains(two.out, "j2.sqlite holds 20 of 20 cases: 20 ok, 0 failed"));
   const std::string d1 = Dump(dir / "j1.sqlite");
-  // 10 columns before the measures, the measures, settings and summary, and a separator per row
+  // 10 columns before the measures, the measures, settings, summary and revision, and a
+  // separator per row
   EXPECT_EQ(std::count(d1.begin(), d1.end(), '\n'),
-            static_cast<std::ptrdiff_t>(20 * (10 + scenario::Measures().size() + 2 + 1)));
+            static_cast<std::ptrdiff_t>(20 * (10 + scenario::Measures().size() + 3 + 1)));
   EXPECT_EQ(d1, Dump(dir / "j2.sqlite"));
   EXPECT_EQ(QueryInt(dir / "j2.sqlite", "SELECT count(DISTINCT worker) FROM timings"), 2);
   // Progress goes to standard error only: lines, as stderr is not a terminal here.

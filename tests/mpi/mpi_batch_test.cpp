@@ -168,9 +168,10 @@ TEST(MpiBatch, Table65GivesTheResultsTableOfOneJobWithTwoAndThreeRanks) {
       Contains(three.err, "pmbc batch: 20/20 cases"));  // rank 0's progress, on standard error
 
   const std::string d1 = Dump(dir / "j1.sqlite");
-  // 10 columns before the measures, the measures, settings and summary, and a separator per row
+  // 10 columns before the measures, the measures, settings, summary and revision, and a
+  // separator per row
   EXPECT_EQ(std::count(d1.begin(), d1.end(), '\n'),
-            static_cast<std::ptrdiff_t>(20 * (10 + scenario::Measures().size() + 2 + 1)));
+            static_cast<std::ptrdiff_t>(20 * (10 + scenario::Measures().size() + 3 + 1)));
   EXPECT_EQ(d1, Dump(dir / "m2.sqlite"));
   EXPECT_EQ(d1, Dump(dir / "m3.sqlite"));
   // The timings say which rank ran each case, and how many ranks ran cases.
