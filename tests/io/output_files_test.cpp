@@ -53,22 +53,31 @@ TEST(CheckPaths, NamesTheFlagsOfAClashAndSkipsDevicesAndEmptyPaths) {
   ScratchDir dir;
   const std::string in = (dir / "in.csv").string();
   WriteText(in, "x\n");
-  EXPECT_TRUE(Contains(InputErrorOf([&] { CheckPaths({{"--in", in}}, {{"--out", in}}); }),
+  EXPECT_TRUE(Contains(InputErrorOf([&] {
+                         CheckPaths({{"--in", in}}, {{"--out", in}});
+                       }),
                        "--out '" + in + "' is the same file as the input --in '" + in + "'"));
   const std::string out = (dir / "o.csv").string();
-  EXPECT_TRUE(Contains(
-      InputErrorOf([&] { CheckPaths({}, {{"--out", out}, {"--summary", out}}); }),
-      "--summary '" + out + "' is the same file as --out '" + out + "'"));
+  EXPECT_TRUE(Contains(InputErrorOf([&] {
+                         CheckPaths({}, {{"--out", out}, {"--summary", out}});
+                       }),
+                       "--summary '" + out + "' is the same file as --out '" + out + "'"));
   EXPECT_EQ(InputErrorOf([&] {
               CheckPaths({{"--in", in}, {"--run", ""}},
                          {{"--out", "/dev/null"}, {"--summary", "/dev/null"}, {"--curve", ""}});
             }),
             "<no InputError>");
-  EXPECT_TRUE(Contains(InputErrorOf([&] { CheckPaths({{"--in", "/dev/null"}}, {}); }),
+  EXPECT_TRUE(Contains(InputErrorOf([&] {
+                         CheckPaths({{"--in", "/dev/null"}}, {});
+                       }),
                        "--in '/dev/null' is not a regular file"));
-  EXPECT_TRUE(Contains(InputErrorOf([&] { CheckOutputFolder({"--db-dir", in}); }),
+  EXPECT_TRUE(Contains(InputErrorOf([&] {
+                         CheckOutputFolder({"--db-dir", in});
+                       }),
                        "--db-dir '" + in + "' is not a folder"));
-  EXPECT_EQ(InputErrorOf([&] { CheckOutputFolder({"--db-dir", (dir / "new").string()}); }),
+  EXPECT_EQ(InputErrorOf([&] {
+              CheckOutputFolder({"--db-dir", (dir / "new").string()});
+            }),
             "<no InputError>");
 }
 
