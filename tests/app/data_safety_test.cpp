@@ -248,9 +248,10 @@ TEST(DataSafety, AReadOnlyFolderIsRefusedBeforeTheWork) {
 TEST(DataSafety, ABatchStoppedBySigintResumes) {
   ScratchDir dir;
   WriteText(dir / "big.toml",
-            "[study]\nname = \"big\"\nbase = \"step\"\nseeds = {count = 400, master = 1}\n");
+            "[study]\nname = \"big\"\nbase = \"step\"\nseeds = {count = 400, master = 1}\n"
+            "[set]\nrun.duration_s = 9000.0\n");
   const RunResult stopped = RunInWork(dir,
-                                      "timeout --preserve-status -s INT 2 '" PMBC_EXE
+                                      "timeout --preserve-status -s INT 1 '" PMBC_EXE
                                       "' batch big.toml --db b.sqlite --jobs 2");
   ASSERT_EQ(stopped.exit_code, 130) << stopped.err;
   EXPECT_TRUE(Contains(stopped.err,
