@@ -210,6 +210,7 @@ ClosedLoopSummary RunClosedLoop(const ClosedLoopOptions& o,
 
     if (observer) {
       rec.time_s = time;
+      rec.setpoint_ph = setpoint;
       rec.ph = pv.ph;
       rec.ph_measured = r.ph;
       rec.ph_filtered = ph_filt;

@@ -50,6 +50,7 @@ int PassCount(const ClosedLoopOptions& o);
 //! The values after one pass (row k of the run CSV is pass k + 1).
 struct PassRecord {
   double time_s = 0.0;                      //!< the listing's `time` during the pass [s]
+  double setpoint_ph = 0.0;                 //!< the effluent pH set point in force [pH]
   std::array<double, 3> ph{};               //!< true pH at influent, midpoint, effluent [-]
   std::array<double, 3> ph_measured{};      //!< lagged + noise [-]
   std::array<double, 3> ph_filtered{};      //!< 0.6/0.4 filtered [-]

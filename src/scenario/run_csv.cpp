@@ -13,6 +13,7 @@ using R = control::PassRecord;
 // The columns of a run, in file order. [docs/cli.md, The run CSV]
 constexpr RunCsvColumn kColumns[] = {
     {"time_s", [](const R& r) { return r.time_s; }},
+    {"set_point", [](const R& r) { return r.setpoint_ph; }},
     {"ph_in", [](const R& r) { return r.ph[0]; }},
     {"ph_mid", [](const R& r) { return r.ph[1]; }},
     {"ph_out", [](const R& r) { return r.ph[2]; }},
@@ -55,6 +56,9 @@ constexpr std::string_view kReadColumns[] = {
     "t_mid_k",     "t_out_k",     "af_lpm",      "base_flow_lpm", "split",
     "af_fict",     "dg_fict",     "af_filt_lpm", "bf_filt_lpm",   "adapted"};
 
+// Read when present (RunCsvRow::setpoint_ph).
+constexpr std::string_view kSetpointColumn = "set_point";
+
 constexpr bool IsWrittenColumn(std::string_view name) {
   for (const RunCsvColumn& c : kColumns) {
     if (c.name == name) return true;
@@ -69,6 +73,8 @@ constexpr bool ReadColumnsAreWritten() {
   return true;
 }
 static_assert(ReadColumnsAreWritten(), "the reader reads a column the writer does not write");
+static_assert(IsWrittenColumn(kSetpointColumn),
+              "the reader reads a column the writer does not write");
 
 }  // namespace
 
@@ -102,6 +108,16 @@ void AppendRunCsvRow(std::string& out, const control::PassRecord& r, bool blende
     out += io::FormatDouble(kBlenderColumn.value(r));
   }
   out += '\n';
+}
+
+RunCsvWriter::RunCsvWriter(std::ostream& os, bool blender) : os_(os), blender_(blender) {
+  os_ << RunCsvHeader(blender_);
+}
+
+void RunCsvWriter::Write(const control::PassRecord& r) {
+  line_.clear();
+  AppendRunCsvRow(line_, r, blender_);
+  os_.write(line_.data(), static_cast<std::streamsize>(line_.size()));
 }
 
 bool IsRunCsv(const io::CsvTable& table) {
@@ -162,6 +178,18 @@ std::optional<std::string> ReadRunRow(const io::CsvTable& t, const io::CsvRow& i
   row.af_filt_lpm = v[17];
   row.bf_filt_lpm = v[18];
   row.adapted = v[19] == 1.0;
+  // The set point column is optional: run CSVs written before it existed have none.
+  if (const std::optional<std::size_t> col = t.FindColumn(kSetpointColumn)) {
+    const std::string& cell = in.cells[*col];
+    const std::string where = io::CellLocation(t.file, in.line, kSetpointColumn);
+    const io::ParsedNumber p = io::ParseNumberText(cell);
+    if (p.problem != io::NumberProblem::kNone)
+      return where + ": " + io::DescribeNumberProblem(cell, p.problem);
+    if (!(p.value >= 0.0 && p.value <= 14.0)) {
+      return where + ": set point " + io::FormatDouble(p.value) + " pH is outside 0-14";
+    }
+    row.setpoint_ph = p.value;
+  }
   return std::nullopt;
 }
 

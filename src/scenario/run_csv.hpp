@@ -4,7 +4,9 @@
 #pragma once
 
 #include <array>
+#include <limits>
 #include <optional>
+#include <ostream>
 #include <span>
 #include <string>
 #include <string_view>
@@ -32,10 +34,26 @@ std::string RunCsvHeader(bool blender);
 //! Appends the row of pass `r` (with its newline): every number in shortest round-trip form.
 void AppendRunCsvRow(std::string& out, const control::PassRecord& r, bool blender);
 
+//! Writes a run CSV row by row as the passes complete (`pmbc run --out`): the header when
+//! constructed, then one row per Write; keeps no more than one row in memory.
+class RunCsvWriter {
+ public:
+  RunCsvWriter(std::ostream& os, bool blender);
+  void Write(const control::PassRecord& r);
+
+ private:
+  std::ostream& os_;
+  bool blender_;
+  std::string line_;  // the row being formatted, reused
+};
+
 //! The columns of a `pmbc run --out` CSV that the estimator saw.
 struct RunCsvRow {
-  int line = 0;                      //!< line in the file [-]
-  double time_s = 0.0;               //!< [s]
+  int line = 0;         //!< line in the file [-]
+  double time_s = 0.0;  //!< [s]
+  //! set_point, the effluent pH set point of the pass; NaN in a CSV written before the
+  //! column existed (it is optional) [pH]
+  double setpoint_ph = std::numeric_limits<double>::quiet_NaN();
   std::array<double, 3> ph_true{};   //!< ph_in, ph_mid, ph_out [-]
   std::array<double, 3> ph_filt{};   //!< ph_in_filt, ph_mid_filt, ph_out_filt [-]
   std::array<double, 3> base_est{};  //!< 0, e_mid_est, e_out_est [mol/L]
@@ -52,8 +70,9 @@ struct RunCsvRow {
 //! True when the table has the run CSV's columns that RunCsvRow reads.
 bool IsRunCsv(const io::CsvTable& table);
 
-//! Reads one row; on a bad cell (not a number, pH outside 0-14, a negative concentration or
-//! flow, a split outside [0, 1], a temperature <= 0, adapted not 0 or 1) returns the message
+//! Reads one row; on a bad cell (not a number, pH or set point outside 0-14, a negative
+//! concentration or flow, a split outside [0, 1], a temperature <= 0, adapted not 0 or 1) returns
+//! the message
 //! "<file> line N, column 'c': ..." and leaves `row` incomplete.
 std::optional<std::string> ReadRunRow(const io::CsvTable& table,
                                       const io::CsvRow& in,
