@@ -194,8 +194,14 @@ PyReplayResult Replay(const PyInputs& in, const std::string& engine, int substep
   }
   PyReplayResult out;
   for (std::size_t k = 0; k < names.size(); ++k) out.columns[py::str(names[k])] = ToArray(cols[k]);
-  out.summary = JsonToPython(scenario::ReplaySummaryJson(
-      in.file, kind, options, substeps, r, blender, failure ? &*failure : nullptr));
+  out.summary = JsonToPython(scenario::ReplaySummaryJson(in.file,
+                                                         kind,
+                                                         options,
+                                                         substeps,
+                                                         r.passes.size(),
+                                                         r.stats,
+                                                         blender,
+                                                         failure ? &*failure : nullptr));
   if (failure) ThrowEngineFailure(*failure, failure_text, blender, py::cast(std::move(out)));
   return out;
 }

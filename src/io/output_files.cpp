@@ -48,6 +48,14 @@ std::ostream& OutputFiles::Open(const NamedPath& output) {
   return f.stream;
 }
 
+void OutputFiles::CheckStreams() const {
+  for (const File& f : files_) {
+    if (!f.stream) {
+      throw WriteError("writing " + Named(f.target) + " failed (disk full or an I/O error)");
+    }
+  }
+}
+
 void OutputFiles::Commit() {
   for (File& f : files_) {
     f.stream.flush();

@@ -35,6 +35,11 @@ class OutputFiles {
   //! when it cannot be created (run CheckPaths first: then it can).
   std::ostream& Open(const NamedPath& output);
 
+  //! Throws WriteError naming the first output whose stream has failed (a full disk found
+  //! while the work goes on, so that it stops early); the temporaries are removed by Discard
+  //! or the destructor.
+  void CheckStreams() const;
+
   //! Flushes and closes every stream, then renames every temporary over its target. Throws
   //! WriteError (every temporary removed, no target changed) when a stream failed.
   void Commit();

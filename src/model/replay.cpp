@@ -4,21 +4,34 @@
 
 namespace pmbc::model {
 
+EngineStats ReplayEach(std::span<const MixerInputs> inputs,
+                       PlantEngine& engine,
+                       const ReplayObserver& observer) {
+  for (std::size_t i = 0; i < inputs.size(); ++i) {
+    ReplayPass pass;
+    try {
+      pass.values = engine.Step(inputs[i]);
+    } catch (const EngineFailure& e) {
+      ReplayResult counters;
+      counters.stats = engine.stats();
+      throw ReplayFailure(e, std::move(counters));
+    }
+    pass.state = engine.state();
+    observer(i, pass);
+  }
+  return engine.stats();
+}
+
 ReplayResult Replay(std::span<const MixerInputs> inputs, PlantEngine& engine) {
   ReplayResult r;
   r.passes.reserve(inputs.size());
-  for (const MixerInputs& in : inputs) {
-    ReplayPass pass;
-    try {
-      pass.values = engine.Step(in);
-    } catch (const EngineFailure& e) {
-      r.stats = engine.stats();
-      throw ReplayFailure(e, std::move(r));
-    }
-    pass.state = engine.state();
-    r.passes.push_back(pass);
+  try {
+    r.stats = ReplayEach(
+        inputs, engine, [&r](std::size_t, const ReplayPass& pass) { r.passes.push_back(pass); });
+  } catch (const ReplayFailure& e) {
+    r.stats = e.partial().stats;
+    throw ReplayFailure(e, std::move(r));
   }
-  r.stats = engine.stats();
   return r;
 }
 

@@ -3,6 +3,8 @@
 // can be compared pointwise on identical inputs. [docs/engines.md]
 #pragma once
 
+#include <cstddef>
+#include <functional>
 #include <span>
 #include <utility>
 #include <vector>
@@ -36,9 +38,20 @@ class ReplayFailure : public EngineFailure {
   ReplayResult partial_;
 };
 
+//! Called after each replayed pass with its index in the inputs and its values and state.
+using ReplayObserver = std::function<void(std::size_t pass, const ReplayPass&)>;
+
 //! Steps `engine` once per element of `inputs` (each held constant over one sample).
 //! Throws ReplayFailure when the engine fails.
 ReplayResult Replay(std::span<const MixerInputs> inputs, PlantEngine& engine);
+
+//! As Replay, handing each pass to `observer` instead of keeping it (memory independent of
+//! the number of passes); returns the engine's counters. Throws ReplayFailure when the
+//! engine fails: its partial() holds the counters and no passes (the observer has seen
+//! info().sample of them), and what `observer` throws.
+EngineStats ReplayEach(std::span<const MixerInputs> inputs,
+                       PlantEngine& engine,
+                       const ReplayObserver& observer);
 
 //! As above with a new engine of `kind` for the plant `params`, from `initial`.
 ReplayResult Replay(std::span<const MixerInputs> inputs,

@@ -134,7 +134,8 @@ nlohmann::ordered_json ReplaySummaryJson(const std::string& inputs,
                                          model::EngineKind kind,
                                          const model::EngineOptions& options,
                                          int substeps,
-                                         const model::ReplayResult& r,
+                                         std::size_t passes,
+                                         const model::EngineStats& stats,
                                          bool blender,
                                          const model::EngineFailureInfo* failure) {
   nlohmann::ordered_json j;
@@ -143,14 +144,14 @@ nlohmann::ordered_json ReplaySummaryJson(const std::string& inputs,
   if (failure) j["failure"] = FailureJson(*failure, blender);
   j["engine"] = model::ToString(kind);
   j["inputs"] = inputs;
-  j["passes"] = r.passes.size();
+  j["passes"] = passes;
   if (kind == model::EngineKind::kThesis) {
     j["euler_substeps"] = substeps;
     Scenario flags = BuiltinScenario("step");
     flags.options.engine_options = options;
     j["thesis"] = ScenarioSettings(flags)["thesis"];
   }
-  j["engine_counters"] = EngineCountersJson(r.stats, kind);
+  j["engine_counters"] = EngineCountersJson(stats, kind);
   if (kind == model::EngineKind::kIda) {
     Scenario flags = BuiltinScenario("step");
     flags.options.engine_options.ida = options.ida;

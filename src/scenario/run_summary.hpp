@@ -34,7 +34,8 @@ nlohmann::ordered_json ReplaySummaryJson(const std::string& inputs,
                                          model::EngineKind kind,
                                          const model::EngineOptions& options,
                                          int substeps,
-                                         const model::ReplayResult& r,
+                                         std::size_t passes,
+                                         const model::EngineStats& stats,
                                          bool blender,
                                          const model::EngineFailureInfo* failure = nullptr);
 
