@@ -28,6 +28,9 @@
 #include "flag_values.hpp"
 #include "io/atomic_file.hpp"
 #include "io/csv.hpp"
+#include "io/interrupt.hpp"
+#include "io/output_files.hpp"
+#include "io/paths.hpp"
 #include "model/water.hpp"
 #include "scenario/estimate_csv.hpp"
 #include "scenario/run_csv.hpp"
@@ -131,6 +134,8 @@ std::string Sig(double value, int digits) {
 
 int RunEstimate(const EstimateArgs& a) {
   const Settings s = CheckSettings(a);
+  // Every path before any work: the outputs are distinct from the input and each other.
+  io::CheckPaths({{"--in", a.in_path}}, {{"--out", a.out_path}, {"--curve", a.curve_path}});
   const io::CsvTable table = io::ReadCsvFile(a.in_path);
   const bool run_csv = scenario::IsRunCsv(table);
   if (!run_csv && a.adapted_only) {
@@ -164,36 +169,34 @@ int RunEstimate(const EstimateArgs& a) {
   }
   const estimation::BatchFitOptions fit{
       .thesis = s.thesis, .ceres = s.ceres, .weights = s.weights, .ph_sd = s.ph_sd};
-  std::vector<estimation::BatchOutcome> outcomes;
-  outcomes.reserve(groups.size());
-  for (const estimation::ReadingGroup& g : groups) outcomes.push_back(estimation::FitGroup(g, fit));
 
-  const std::vector<std::string> header = scenario::EstimateColumns();
-  io::WriteFileAtomically(a.out_path, [&](std::ostream& os) {
-    io::WriteCsvRow(os, header);
-    for (const estimation::BatchOutcome& o : outcomes) {
-      io::WriteCsvRow(
-          os,
-          scenario::EstimateCells(
-              o, a.estimator, s.thesis ? std::string("inverted") : a.residual, s.weights));
-    }
-  });
-  if (!a.curve_path.empty()) {
-    io::WriteFileAtomically(a.curve_path, [&](std::ostream& os) {
-      io::WriteCsvRow(os, {"from_s", "to_s", "base_mol_per_l", "dilution", "ph", "ph_se"});
-      const scenario::CurveOptions curve{.base_concentration = s.base_concentration,
-                                         .dilution_from_base = s.dilution_from_base,
-                                         .points = s.curve_points};
-      for (const estimation::BatchOutcome& o : outcomes) {
-        if (o.result == "estimate") scenario::WriteCurveRows(os, o, curve);
-      }
-    });
+  // The outputs, all or nothing: each fit's row (and its curve) streamed to the temporaries
+  // as the fit completes, renamed at the end by Commit.
+  io::OutputFiles files;
+  std::ostream& out = files.Open({"--out", a.out_path});
+  std::ostream* curve_out = a.curve_path.empty() ? nullptr : &files.Open({"--curve", a.curve_path});
+  io::WriteCsvRow(out, scenario::EstimateColumns());
+  if (curve_out != nullptr) {
+    io::WriteCsvRow(*curve_out, {"from_s", "to_s", "base_mol_per_l", "dilution", "ph", "ph_se"});
   }
-
+  const scenario::CurveOptions curve{.base_concentration = s.base_concentration,
+                                     .dilution_from_base = s.dilution_from_base,
+                                     .points = s.curve_points};
+  const std::string residual = s.thesis ? std::string("inverted") : a.residual;
   int n_est = 0, n_not = 0, n_no = 0;
-  for (const estimation::BatchOutcome& o : outcomes) {
+  std::optional<estimation::BatchOutcome> last;  // the outcome, when there is one fit
+  for (const estimation::ReadingGroup& g : groups) {
+    io::ThrowIfInterrupted();
+    estimation::BatchOutcome o = estimation::FitGroup(g, fit);
+    io::WriteCsvRow(out, scenario::EstimateCells(o, a.estimator, residual, s.weights));
+    if (curve_out != nullptr && o.result == "estimate")
+      scenario::WriteCurveRows(*curve_out, o, curve);
+    files.CheckStreams();
     (o.result == "estimate" ? n_est : o.result == "not_identifiable" ? n_not : n_no)++;
+    last = std::move(o);
   }
+  files.Commit();
+
   int n_read = 0;
   for (const estimation::ReadingGroup& g : groups) n_read += static_cast<int>(g.readings.size());
   std::cout << "pmbc estimate: " << a.in_path << " (" << (run_csv ? "pmbc run CSV" : "point log")
@@ -202,8 +205,8 @@ int RunEstimate(const EstimateArgs& a) {
             << (s.thesis ? "" : " " + a.residual) << ", weights " << a.weights;
   if (skipped > 0) std::cout << "; " << skipped << " bad rows skipped";
   std::cout << "\n";
-  if (outcomes.size() == 1) {
-    const estimation::BatchOutcome& o = outcomes.front();
+  if (groups.size() == 1) {
+    const estimation::BatchOutcome& o = *last;
     if (o.result == "estimate") {
       std::cout << "  Af  = " << Sig(o.acid.af, 6) << " mol/L"
                 << (std::isfinite(o.af_se) ? " (SE " + Sig(o.af_se, 3) + ")" : "") << "\n"

@@ -13,6 +13,9 @@
 #include "cli_error.hpp"
 #include "commands.hpp"
 #include "io/atomic_file.hpp"
+#include "io/interrupt.hpp"
+#include "io/output_files.hpp"
+#include "io/paths.hpp"
 #include "io/version.hpp"
 #include "model/replay.hpp"
 #include "run_config.hpp"
@@ -54,33 +57,33 @@ void AppendComposition(std::string& line, const model::MixerState& m) {
   }
 }
 
-// The states CSV: one row per pass, the run CSV's time_s and column names.
-std::string StatesCsv(const scenario::RecordedInputs& rec, const model::ReplayResult& r) {
-  const bool blender = rec.plant.blender;
+// The states CSV's header: the run CSV's time_s and column names.
+std::string StatesCsvHeader(bool blender) {
   std::string csv =
       "time_s,ph_in,ph_mid,ph_out,"
       "weak_acid_mid,strong_acid_mid,salt_mid,base_mid,t_mid_k,"
       "weak_acid_out,strong_acid_out,salt_out,base_out,t_out_k";
   if (blender) csv += ",ph_blend,weak_acid_blend,strong_acid_blend,salt_blend,base_blend,t_blend_k";
   csv += '\n';
-  csv.reserve(r.passes.size() * (blender ? 420 : 300));
-  for (std::size_t i = 0; i < r.passes.size(); ++i) {
-    const model::ReplayPass& p = r.passes[i];
-    csv += io::FormatDouble(rec.time_s[i]);
-    for (double ph : p.values.ph) {
-      csv += ',';
-      csv += io::FormatDouble(ph);
-    }
-    AppendComposition(csv, p.state.mixers[0]);
-    AppendComposition(csv, p.state.mixers[1]);
-    if (blender) {
-      csv += ',';
-      csv += io::FormatDouble(p.values.ph_blend);
-      AppendComposition(csv, p.state.blender);
-    }
-    csv += '\n';
-  }
   return csv;
+}
+
+// Formats the states CSV's row of pass `p` (recorded at `time_s`) into `line`.
+void FormatStatesRow(std::string& line, double time_s, const model::ReplayPass& p, bool blender) {
+  line.clear();
+  line += io::FormatDouble(time_s);
+  for (double ph : p.values.ph) {
+    line += ',';
+    line += io::FormatDouble(ph);
+  }
+  AppendComposition(line, p.state.mixers[0]);
+  AppendComposition(line, p.state.mixers[1]);
+  if (blender) {
+    line += ',';
+    line += io::FormatDouble(p.values.ph_blend);
+    AppendComposition(line, p.state.blender);
+  }
+  line += '\n';
 }
 
 }  // namespace
@@ -131,49 +134,69 @@ void AddReplayCommand(CLI::App& app, CommandAction& action) {
       if (auto err = model::Validate(kind, options)) {
         throw io::InputError((err->rfind("Euler substeps", 0) == 0 ? "--substeps: " : "") + *err);
       }
+      // Every path before any work: the inputs file is read, the outputs are distinct from
+      // it and from each other.
+      const io::NamedPath out_path{"--out", cfg->out_path};
+      const io::NamedPath summary_path{"--summary", cfg->summary_path};
+      io::CheckPaths({{"inputs", cfg->inputs_path}}, {out_path, summary_path});
       const scenario::RecordedInputs rec =
           scenario::ParseInputsCsv(ReadWholeFile(cfg->inputs_path), cfg->inputs_path);
-      model::ReplayResult r;
+      const bool blender = rec.plant.blender;
+
+      // The outputs, all or nothing: the states rows streamed to a temporary as the passes
+      // complete, renamed at the end (with the summary) by Commit.
+      io::OutputFiles files;
+      std::ostream& states = files.Open(out_path);
+      std::ostream* summary = cfg->summary_path.empty() ? nullptr : &files.Open(summary_path);
+      states << StatesCsvHeader(blender);
+      std::string line;
+      std::size_t passes = 0;
+      model::EngineStats stats;
       std::optional<model::EngineFailureInfo> failure;
       std::string failure_text;
       const auto start = std::chrono::steady_clock::now();
       try {
-        r = model::Replay(rec.inputs, kind, rec.plant, model::ListingInitialState(), options);
+        const std::unique_ptr<model::PlantEngine> engine =
+            model::MakeEngine(kind, rec.plant, model::ListingInitialState(), options);
+        stats =
+            model::ReplayEach(rec.inputs, *engine, [&](std::size_t i, const model::ReplayPass& p) {
+              io::ThrowIfInterrupted();
+              FormatStatesRow(line, rec.time_s[i], p, blender);
+              states.write(line.data(), static_cast<std::streamsize>(line.size()));
+              files.CheckStreams();
+              passes = i + 1;
+            });
       } catch (const model::ReplayFailure& e) {
-        r = e.partial();  // the passes before the failing sample
+        stats = e.partial().stats;  // the passes before the failing sample are written
         failure = e.info();
         failure_text = e.what();
       }
       const double wall_s =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      const std::string csv = StatesCsv(rec, r);
-      nlohmann::ordered_json j;
-      if (!cfg->summary_path.empty()) {
-        j = scenario::ReplaySummaryJson(cfg->inputs_path,
-                                        kind,
-                                        options,
-                                        cfg->substeps,
-                                        r,
-                                        rec.plant.blender,
-                                        failure ? &*failure : nullptr);
+      if (summary != nullptr) {
+        nlohmann::ordered_json j = scenario::ReplaySummaryJson(cfg->inputs_path,
+                                                               kind,
+                                                               options,
+                                                               cfg->substeps,
+                                                               passes,
+                                                               stats,
+                                                               blender,
+                                                               failure ? &*failure : nullptr);
         if (cfg->timing) j["plant_time_s"] = wall_s;
+        *summary << j.dump(2) << "\n";
       }
-      io::WriteFileAtomically(cfg->out_path, [&csv](std::ostream& os) { os << csv; });
-      if (!cfg->summary_path.empty()) {
-        const std::string text = j.dump(2) + "\n";
-        io::WriteFileAtomically(cfg->summary_path, [&text](std::ostream& os) { os << text; });
-      }
+      files.Commit();
       if (failure) {
-        std::cerr << "pmbc: failed: " << failure_text << "; wrote the " << r.passes.size()
+        std::cerr << "pmbc: failed: " << failure_text << "; wrote the " << passes
                   << " passes before it\n";
         return kExitFailed;
       }
-      std::cout << "pmbc replay: " << r.passes.size() << " passes through engine " << cfg->engine;
+      std::cout << "pmbc replay: " << passes << " passes through engine " << cfg->engine;
       if (cfg->substeps != 1) std::cout << " (" << cfg->substeps << " Euler substeps)";
-      std::cout << ", " << r.stats.newton_iterations + r.stats.speciation_iterations
-                << " speciation iterations, " << r.stats.not_converged << " not converged";
+      std::cout << ", " << stats.newton_iterations + stats.speciation_iterations
+                << " speciation iterations, " << stats.not_converged << " not converged";
       if (kind == model::EngineKind::kIda) {
-        std::cout << ", " << r.stats.ida_steps << " IDA steps, " << r.stats.ida_error_test_failures
+        std::cout << ", " << stats.ida_steps << " IDA steps, " << stats.ida_error_test_failures
                   << " error-test failures";
       }
       std::cout << "\n";

@@ -1,11 +1,11 @@
 // `pmbc run`: one closed-loop run of a built-in scenario, CSV of every pass and a JSON summary.
 #include <chrono>
 #include <cmath>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -13,11 +13,15 @@
 #include "commands.hpp"
 #include "control/closed_loop.hpp"
 #include "io/atomic_file.hpp"
+#include "io/interrupt.hpp"
+#include "io/output_files.hpp"
+#include "io/paths.hpp"
 #include "model/random.hpp"
 #include "run_config.hpp"
 #include "scenario/recorded_inputs.hpp"
 #include "scenario/run_csv.hpp"
 #include "scenario/run_summary.hpp"
+#include "scenario/scenario.hpp"
 
 namespace pmbc::app {
 
@@ -37,37 +41,48 @@ void AddRunCommand(CLI::App& app, CommandAction& action) {
       "--timing", cfg->timing, "add the wall-clock time to the summary (not reproducible)");
   sub->callback([cfg, &action] {
     action = [cfg] {
+      // Every path before any work: a scenario file given is an input (a name that is
+      // neither built in nor a file gets LoadScenarioFile's message); the three outputs
+      // are distinct from it and from each other.
+      std::vector<io::NamedPath> inputs;
+      if (!scenario::IsBuiltinScenario(cfg->scenario) && std::filesystem::exists(cfg->scenario)) {
+        inputs.push_back({"--scenario", cfg->scenario});
+      }
+      const io::NamedPath csv_path{"--out", cfg->csv_path};
+      const io::NamedPath summary_path{"--summary", cfg->summary_path};
+      const io::NamedPath inputs_path{"--record-inputs", cfg->inputs_path};
+      io::CheckPaths(inputs, {csv_path, summary_path, inputs_path});
       const RunSetup setup = MakeRunSetup(*cfg);
       std::unique_ptr<model::RandomStream> rng =
           model::MakeRandomStream(setup.scenario.rng, setup.scenario.seed);
-      std::string csv;
-      if (!cfg->csv_path.empty()) {
-        const int passes = control::PassCount(setup.options());
-        csv = scenario::RunCsvHeader(setup.options().plant.blender);
-        csv.reserve(static_cast<std::size_t>(passes) * 480);
-      }
-      std::string inputs;
-      if (!cfg->inputs_path.empty()) {
-        inputs.reserve(static_cast<std::size_t>(control::PassCount(setup.options())) * 260);
-        inputs = scenario::InputsCsvHeader();
-      }
-      const auto start = std::chrono::steady_clock::now();
-      control::PassObserver observer;
+
+      // The outputs, all or nothing: each row is streamed to the temporaries as its pass
+      // completes, and the files are renamed over their targets at the end (Commit).
+      io::OutputFiles files;
       const bool blender = setup.options().plant.blender;
-      if (!cfg->csv_path.empty() || !cfg->inputs_path.empty()) {
-        const model::PlantParams& plant = setup.options().plant;
-        observer = [&csv, &inputs, &plant, cfg, blender](const control::PassRecord& r) {
-          if (!cfg->csv_path.empty()) scenario::AppendRunCsvRow(csv, r, blender);
-          if (!cfg->inputs_path.empty()) inputs += scenario::InputsCsvRow(r, plant);
-        };
-      }
+      std::optional<scenario::RunCsvWriter> csv;
+      if (!cfg->csv_path.empty()) csv.emplace(files.Open(csv_path), blender);
+      std::ostream* recorded = cfg->inputs_path.empty() ? nullptr : &files.Open(inputs_path);
+      std::ostream* summary = cfg->summary_path.empty() ? nullptr : &files.Open(summary_path);
+      if (recorded != nullptr) *recorded << scenario::InputsCsvHeader();
+
+      const auto start = std::chrono::steady_clock::now();
+      const model::PlantParams& plant = setup.options().plant;
+      // Installed even without an output, so that a signal stops any run at its next pass.
+      const control::PassObserver observer =
+          [&files, &csv, recorded, &plant](const control::PassRecord& r) {
+            io::ThrowIfInterrupted();
+            if (csv) csv->Write(r);
+            if (recorded != nullptr) *recorded << scenario::InputsCsvRow(r, plant);
+            files.CheckStreams();  // a full disk stops the run early
+          };
       control::ClosedLoopSummary s;
       std::optional<model::EngineFailureInfo> failure;
       std::string failure_text;
       try {
         s = control::RunClosedLoop(setup.options(), *rng, observer);
       } catch (const control::ClosedLoopFailure& e) {
-        // The rows of the completed passes are in csv and inputs: write them, and say why.
+        // The rows of the completed passes are written: keep them, and say why.
         s = e.summary();
         failure = e.info();
         failure_text = e.what();
@@ -75,22 +90,16 @@ void AddRunCommand(CLI::App& app, CommandAction& action) {
       const double wall_s =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
-      nlohmann::ordered_json j =
-          scenario::SummaryJson(cfg->scenario, setup.scenario, s, failure ? &*failure : nullptr);
-      if (cfg->timing) {
-        j["wall_time_s"] = wall_s;
-        j["plant_time_s"] = s.plant_time_s;
+      if (summary != nullptr) {
+        nlohmann::ordered_json j =
+            scenario::SummaryJson(cfg->scenario, setup.scenario, s, failure ? &*failure : nullptr);
+        if (cfg->timing) {
+          j["wall_time_s"] = wall_s;
+          j["plant_time_s"] = s.plant_time_s;
+        }
+        *summary << j.dump(2) << "\n";
       }
-      if (!cfg->csv_path.empty()) {
-        io::WriteFileAtomically(cfg->csv_path, [&csv](std::ostream& os) { os << csv; });
-      }
-      if (!cfg->inputs_path.empty()) {
-        io::WriteFileAtomically(cfg->inputs_path, [&inputs](std::ostream& os) { os << inputs; });
-      }
-      if (!cfg->summary_path.empty()) {
-        const std::string text = j.dump(2) + "\n";
-        io::WriteFileAtomically(cfg->summary_path, [&text](std::ostream& os) { os << text; });
-      }
+      files.Commit();
       const scenario::Scenario& sc = setup.scenario;
       if (failure) {
         std::cerr << "pmbc: failed: " << failure_text << "; wrote the " << s.passes

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <ostream>
 #include <string>
@@ -273,11 +274,15 @@ TEST(EstimateCli, BadRunCsvRowsNameTheirLine) {
   ScratchDir dir;
   ASSERT_EQ(RunPmbc(dir, "run --duration 10 --out run.csv").exit_code, 0);
   std::vector<std::string> lines = SplitLines(ReadText(dir / "run.csv"));
-  // Line 5: ph_mid_filt (column 9) becomes 15; line 7: e_out_est (column 26) negative.
+  // Line 5: ph_mid_filt becomes 15; line 7: e_out_est negative (columns found by name).
+  const std::vector<std::string> header = Cells(lines[0]);
+  const auto col = [&header](const std::string& name) {
+    return static_cast<std::size_t>(std::find(header.begin(), header.end(), name) - header.begin());
+  };
   std::vector<std::string> c5 = Cells(lines[4]);
-  c5[8] = "15";
+  c5.at(col("ph_mid_filt")) = "15";
   std::vector<std::string> c7 = Cells(lines[6]);
-  c7[25] = "-0.5";
+  c7.at(col("e_out_est")) = "-0.5";
   const auto join = [](const std::vector<std::string>& c) {
     std::string s;
     for (std::size_t i = 0; i < c.size(); ++i) s += (i ? "," : "") + c[i];

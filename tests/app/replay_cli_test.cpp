@@ -220,7 +220,7 @@ TEST_F(ReplayCli, EveryBadInputsFileExitsTwoNamingTheLineAndColumnAndWritesNothi
 TEST_F(ReplayCli, BadFlagsAndPathsExitTwoAndWriteNothing) {
   Write("in.csv", std::string(kHeader) + kRow0);
   const std::map<std::string, std::string> cases = {
-      {"replay " + Path("nope.csv") + " --out " + Path("st.csv"), "cannot read"},
+      {"replay " + Path("nope.csv") + " --out " + Path("st.csv"), "cannot open for reading"},
       {"replay " + Path("in.csv") + " --engine idas --out " + Path("st.csv"), "--engine"},
       {"replay " + Path("in.csv") + " --engine exact --substeps 10 --out " + Path("st.csv"),
        "--substeps"},
@@ -228,9 +228,9 @@ TEST_F(ReplayCli, BadFlagsAndPathsExitTwoAndWriteNothing) {
        "--substeps"},
       {"replay " + Path("in.csv") + " --engine thesis --substeps x --out " + Path("st.csv"),
        "--substeps"},
-      {"replay " + Path("in.csv") + " --out " + Path("no/such/dir/st.csv"), "cannot write"},
+      {"replay " + Path("in.csv") + " --out " + Path("no/such/dir/st.csv"), "does not exist"},
       {"replay " + Path("in.csv"), "--out"},
-      {"run --record-inputs " + Path("no/such/dir/in.csv"), "cannot write"},
+      {"run --record-inputs " + Path("no/such/dir/in.csv"), "does not exist"},
   };
   for (const auto& [args, message] : cases) {
     EXPECT_EQ(Pmbc(args), 2) << args;
