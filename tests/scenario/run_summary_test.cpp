@@ -36,7 +36,8 @@ TEST(ReplaySummary, BeginsWithTheProvenanceKeys) {
                                           model::EngineKind::kExact,
                                           model::EngineOptions{},
                                           1,
-                                          model::ReplayResult{},
+                                          0,
+                                          model::EngineStats{},
                                           false));
 }
 
