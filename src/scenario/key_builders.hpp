@@ -4,7 +4,6 @@
 #pragma once
 
 #include <functional>
-#include <limits>
 #include <string>
 #include <vector>
 
@@ -13,14 +12,14 @@
 
 namespace pmbc::scenario::detail {
 
-inline constexpr double kInf = std::numeric_limits<double>::infinity();
-
 using DoubleRef = std::function<double&(Scenario&)>;
 using BoolRef = std::function<bool&(Scenario&)>;
 //! The nominal level field `f` of the influent schedule, as an array over its levels.
 using LevelField = double model::InfluentLevel::*;
 
-//! A number key in [min, max] (unit, source, doc) that `ref` reads and writes.
+//! A number key in [min, max] (unit, source, doc) that `ref` reads and writes. Both bounds
+//! are finite (ScenarioKeys.EveryNumericRangeIsFiniteAndHoldsItsDefault): give each a reason
+//! in `source` (a physical limit, a multiple of the thesis's value, what the engines handle).
 Key Num(std::string section,
         std::string name,
         std::string unit,

@@ -193,23 +193,32 @@ void AddPlantKeys(std::vector<Key>& k) {
                   0.0,
                   1.0,
                   [opt](Scenario& s) -> double& { return opt(s).disturbances.b3; }));
-  const std::vector<std::tuple<std::string, std::string, double model::DisturbanceOptions::*>> b2 =
-      {{"b2_weak_acid", "mol/L", &model::DisturbanceOptions::b2_weak_acid},
-       {"b2_strong_acid", "mol/L", &model::DisturbanceOptions::b2_strong_acid},
-       {"b2_salt", "mol/L", &model::DisturbanceOptions::b2_salt},
-       {"b2_dg", "cal/mol", &model::DisturbanceOptions::b2_dg},
-       {"b2_flow", "L/min", &model::DisturbanceOptions::b2_flow},
-       {"b2_temperature", "K", &model::DisturbanceOptions::b2_temperature}};
-  for (const auto& [name, unit, field] : b2) {
+  // The largest gain is the range of the quantity it drifts (the levels' 10 mol/L and 1e5
+  // cal/mol, the flow's 100 L/min, the temperatures' 200 K): |drift| <= 0.5, so one pass
+  // moves the quantity by at most half its range. The thesis's gains are 1e-4 to 1e-6 of it.
+  struct Drift {
+    std::string name;
+    std::string unit;
+    double max;
+    double model::DisturbanceOptions::*field;
+  };
+  const std::vector<Drift> b2 = {
+      {"b2_weak_acid", "mol/L", 10.0, &model::DisturbanceOptions::b2_weak_acid},
+      {"b2_strong_acid", "mol/L", 10.0, &model::DisturbanceOptions::b2_strong_acid},
+      {"b2_salt", "mol/L", 10.0, &model::DisturbanceOptions::b2_salt},
+      {"b2_dg", "cal/mol", 1e5, &model::DisturbanceOptions::b2_dg},
+      {"b2_flow", "L/min", 100.0, &model::DisturbanceOptions::b2_flow},
+      {"b2_temperature", "K", 200.0, &model::DisturbanceOptions::b2_temperature}};
+  for (const Drift& d : b2) {
     k.push_back(
         Num("disturbances",
-            name,
-            unit,
-            "PMBC.BAS: CALL DFT (..., b3, b2, ...)",
+            d.name,
+            d.unit,
+            "PMBC.BAS: CALL DFT (..., b3, b2, ...); max: the drifted quantity's range",
             "drift gain: dist += b2 drift (0 switches the drift off)",
             0.0,
-            kInf,
-            [field = field](Scenario& s) -> double& { return s.options.disturbances.*field; }));
+            d.max,
+            [field = d.field](Scenario& s) -> double& { return s.options.disturbances.*field; }));
   }
   // [plant]
   k.push_back(Num("plant",
@@ -337,10 +346,10 @@ void AddPlantKeys(std::vector<Key>& k) {
   k.push_back(Num("ida",
                   "max_step_s",
                   "s",
-                  "IDA (IDASetMaxStep)",
-                  "step cap; inf: none but the sample",
+                  "IDA (IDASetMaxStep); max: the longest run (run.duration_s)",
+                  "step cap; unset (the default, null in the summary): none but the sample",
                   1e-12,
-                  kInf,
+                  1e6,
                   [ida](Scenario& s) -> double& { return ida(s).max_step_s; }));
   {
     Key steps{.section = "ida",

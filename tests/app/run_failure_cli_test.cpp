@@ -75,14 +75,14 @@ TEST(RunFailureCli, ASetPointThatIsNotFiniteExitsOneWithTheControllersState) {
   ScratchDir dir;
   CopyErrorData(dir);
   const auto r = RunPmbc(dir,
-                         "run --scenario tests/data/errors/dgf-overflow.toml --out run.csv "
+                         "run --scenario tests/data/errors/setpoint-nan.toml --out run.csv "
                          "--summary s.json");
   EXPECT_EQ(r.exit_code, 1) << r.err;
-  EXPECT_TRUE(Contains(r.err, "pmbc: failed: engine thesis: Sprvsr failed at t = 0.4"));
-  const nlohmann::json f = ExpectFailedSummary(ReadJson(dir / "s.json"), 1, "NON_FINITE_SETPOINT");
-  EXPECT_TRUE(Contains(f["message"].get<std::string>(), "dGf -1e+06 cal/mol"));
+  EXPECT_TRUE(Contains(r.err, "pmbc: failed: engine thesis: Sprvsr failed at t = 6.4"));
+  const nlohmann::json f = ExpectFailedSummary(ReadJson(dir / "s.json"), 31, "NON_FINITE_SETPOINT");
+  EXPECT_TRUE(Contains(f["message"].get<std::string>(), "model Af nan mol/L, dGf nan cal/mol"));
   EXPECT_TRUE(f["state"]["ph"]["effluent"].is_number());
-  EXPECT_EQ(SplitLines(ReadText(dir / "run.csv")).size(), 2u);
+  EXPECT_EQ(SplitLines(ReadText(dir / "run.csv")).size(), 32u);
 }
 
 TEST(RunFailureCli, TheRobustSpeciationsRefusalExitsOne) {
