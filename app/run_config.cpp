@@ -1,10 +1,13 @@
 #include "run_config.hpp"
 
 #include <cmath>
+#include <filesystem>
+#include <system_error>
 
 #include "cli_error.hpp"
 #include "estimation/estimator_ceres.hpp"
 #include "io/atomic_file.hpp"
+#include "io/paths.hpp"
 #include "model/influent.hpp"
 #include "model/plant_engine.hpp"
 
@@ -214,8 +217,15 @@ void AddRunConfigOptions(CLI::App& sub, RunConfig& c) {
 RunSetup MakeRunSetup(const RunConfig& c) {
   RunSetup setup;
   scenario::Scenario& sc = setup.scenario;
-  sc = scenario::IsBuiltinScenario(c.scenario) ? scenario::BuiltinScenario(c.scenario)
-                                               : scenario::LoadScenarioFile(c.scenario);
+  if (scenario::IsBuiltinScenario(c.scenario)) {
+    sc = scenario::BuiltinScenario(c.scenario);
+  } else {
+    // A path that exists must be a readable regular file (not a folder, a FIFO or a
+    // device); a missing one gets LoadScenarioFile's message with the built-in names.
+    std::error_code ec;
+    if (std::filesystem::exists(c.scenario, ec)) io::CheckInputFile({"--scenario", c.scenario});
+    sc = scenario::LoadScenarioFile(c.scenario);
+  }
   ApplyFlags(sc, RunFlags(), c.flags);
   if (sc.options.controller.estimator_kind == control::EstimatorKind::kThesis) {
     for (const char* flag : {"--residual", "--loss", "--loss-scale", "--ph-sd", "--ceres-start"}) {

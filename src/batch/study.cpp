@@ -11,9 +11,11 @@
 #include <map>
 #include <set>
 #include <sstream>
+#include <system_error>
 
 #include "batch/study_settings.hpp"
 #include "io/input_error.hpp"
+#include "io/paths.hpp"
 #include "scenario/measures.hpp"
 
 namespace pmbc::batch {
@@ -177,6 +179,9 @@ Study LoadStudyFile(const std::string& path) {
   if (std::filesystem::is_directory(path)) {
     throw io::InputError(path + ": is a folder, not a file; give the path of a study .toml file");
   }
+  // A FIFO or a device is refused before it is opened (a FIFO would block the batch).
+  std::error_code ec;
+  if (std::filesystem::exists(path, ec)) io::CheckInputFile({"study file", path});
   std::ifstream in(path, std::ios::binary);
   if (!in)
     throw io::InputError("cannot read study file '" + path +

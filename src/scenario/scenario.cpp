@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "io/input_error.hpp"
+#include "io/paths.hpp"
 #include "model/influent.hpp"
 #include "scenario/scenario_keys.hpp"
 
@@ -281,6 +282,10 @@ void SetScenarioKeyFromText(Scenario& s,
 }
 
 Scenario LoadScenarioFile(const std::string& path) {
+  // A folder, a FIFO or a device is refused before it is opened (a FIFO would block, a
+  // folder reads as empty: the default scenario); a missing file gets the message below.
+  std::error_code ec;
+  if (std::filesystem::exists(path, ec)) io::CheckInputFile({"scenario file", path});
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     throw io::InputError(
