@@ -9,6 +9,7 @@
 #include "batch/report.hpp"
 #include "batch/resume.hpp"
 #include "cli_error.hpp"
+#include "io/paths.hpp"
 #include "io/version.hpp"
 #include "model/random.hpp"
 
@@ -58,8 +59,14 @@ BatchPlan ReadBatch(const BatchConfig& cfg) {
   }
   plan.tolerances = batch::ParseTolerances(cfg.tolerance);
   plan.study = batch::LoadStudyFile(cfg.study);
-  if (!cfg.compare.empty())
-    plan.golden = io::ReadCsvFile(cfg.compare);  // read before the work, to fail early
+  if (!cfg.compare.empty()) {
+    // Read and checked against the study before the db is opened and any case runs: a bad
+    // golden file is exit code 2 at once, with no db created or changed.
+    io::CheckInputFile({"--compare", cfg.compare});
+    plan.golden = io::ReadCsvFile(cfg.compare);
+    batch::CheckGolden(batch::ParseDesign(batch::MakeStudyRecord(plan.study, cfg.study)),
+                       *plan.golden);
+  }
   return plan;
 }
 

@@ -1,9 +1,13 @@
 #include "batch/golden.hpp"
 
+#include <algorithm>
+#include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <optional>
 #include <set>
 #include <sstream>
+#include <system_error>
 
 #include "io/atomic_file.hpp"
 #include "io/input_error.hpp"
@@ -97,10 +101,62 @@ Tolerances ParseTolerances(const std::string& text) {
   return t;
 }
 
+void CheckGolden(const ReportDesign& design, const io::CsvTable& golden) {
+  std::vector<std::size_t> coord_col;
+  for (const std::string& c : design.coordinates) coord_col.push_back(golden.ColumnIndex(c));
+  const std::size_t seed_col = golden.ColumnIndex("seed");
+  const auto status_col = golden.FindColumn("status");
+  std::vector<std::size_t> measure_cols;
+  for (const scenario::Measure& m : scenario::Measures()) {
+    if (auto c = golden.FindColumn(m.name)) measure_cols.push_back(*c);
+  }
+  if (measure_cols.empty()) {
+    throw io::InputError(
+        golden.file + " line " + std::to_string(golden.header_line) +
+        ": no measure columns (iae, ...); give the CSV of pmbc report --per-case --csv");
+  }
+  const std::set<std::int64_t> seeds(design.seeds.begin(), design.seeds.end());
+  std::set<std::string> seen;
+  bool any_of_study = false;
+  for (const io::CsvRow& g : golden.rows) {
+    const std::string& seed = g.cells[seed_col];
+    const std::string at = golden.file + " line " + std::to_string(g.line);
+    std::int64_t seed_value = 0;
+    const auto [ptr, ec] = std::from_chars(seed.data(), seed.data() + seed.size(), seed_value);
+    if (ec != std::errc() || ptr != seed.data() + seed.size()) {
+      throw io::InputError(at + ", column 'seed': \"" + seed + "\" is not a whole number");
+    }
+    if (status_col && g.cells[*status_col] != "ok" && g.cells[*status_col] != "failed") {
+      throw io::InputError(at + ", column 'status': \"" + g.cells[*status_col] +
+                           "\" is neither ok nor failed");
+    }
+    for (std::size_t c : measure_cols) {
+      if (!g.cells[c].empty()) (void)golden.Number(g, c);
+    }
+    std::vector<std::string> coords;
+    bool of_study = seeds.count(seed_value) > 0;
+    for (std::size_t k = 0; k < coord_col.size(); ++k) {
+      coords.push_back(g.cells[coord_col[k]]);
+      const auto& labels = design.labels[k];
+      of_study = of_study && std::find(labels.begin(), labels.end(), coords.back()) != labels.end();
+    }
+    any_of_study = any_of_study || of_study;
+    if (!seen.insert(Key(coords, seed)).second) {
+      throw io::InputError(at + ": the case " + Describe(design, coords, seed) + " appears twice");
+    }
+  }
+  if (!golden.rows.empty() && !any_of_study) {
+    throw io::InputError(golden.file + ": none of its " + std::to_string(golden.rows.size()) +
+                         " cases is a case of study '" + design.name +
+                         "' (its coordinates and seeds); give the golden file of this study");
+  }
+}
+
 Comparison CompareGolden(const ReportDesign& design,
                          const std::vector<ResultRow>& rows,
                          const io::CsvTable& golden,
                          const Tolerances& tolerances) {
+  CheckGolden(design, golden);
   Comparison cmp;
   std::vector<std::size_t> coord_col;
   for (const std::string& c : design.coordinates) coord_col.push_back(golden.ColumnIndex(c));

@@ -58,9 +58,16 @@ struct Comparison {
   std::vector<Moved> moved;
 };
 
-//! Compares `rows` with `golden`, matching rows by their coordinates and seed. Throws
-//! InputError when the golden file lacks a coordinate column, the seed column or every
-//! measure column, or holds a case twice.
+//! Checks `golden` against the study's design before any case runs: the coordinate columns
+//! and the seed column are there, and at least one measure column; each seed is a whole
+//! number, each status ok or failed, each measure cell a number or empty; no case appears
+//! twice; and some row is a case of the study (else it is another study's golden file).
+//! Throws InputError naming the file and the line (and the column).
+void CheckGolden(const ReportDesign& design, const io::CsvTable& golden);
+
+//! Compares `rows` with `golden` (checked first with CheckGolden), matching rows by their
+//! coordinates and seed. Throws InputError when the golden file lacks a coordinate column, the seed
+//! column or every measure column, or holds a case twice.
 Comparison CompareGolden(const ReportDesign& design,
                          const std::vector<ResultRow>& rows,
                          const io::CsvTable& golden,
