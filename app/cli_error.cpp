@@ -21,6 +21,30 @@ int CheckedStdout(const char* program, int code) {
 
 }  // namespace
 
+std::string FormatParseError(const std::string& message) {
+  std::string one_line = message;
+  for (char& c : one_line) {
+    if (c == '\n' || c == '\r') c = ' ';
+  }
+  while (!one_line.empty() && one_line.back() == ' ') one_line.pop_back();
+  return "pmbc: error: " + one_line + "\nRun with --help for more information.\n";
+}
+
+std::optional<std::string> SubcommandError(const CLI::App& app, int argc, const char* const* argv) {
+  std::string names;
+  bool known = false;
+  const std::string first = argc > 1 ? argv[1] : "";
+  // Option groups are nameless subcommands: not listed.
+  for (const CLI::App* sub :
+       app.get_subcommands([](const CLI::App* a) { return !a->get_name().empty(); })) {
+    names += (names.empty() ? "" : ", ") + sub->get_name();
+    known = known || sub->get_name() == first;
+  }
+  if (argc < 2) return "no subcommand given; the subcommands are: " + names + " (pmbc --help)";
+  if (known || first.empty() || first.front() == '-') return std::nullopt;
+  return "unknown subcommand '" + first + "'; the subcommands are: " + names + " (pmbc --help)";
+}
+
 int RunReportingErrors(const char* program, const std::function<int()>& action) {
   try {
     return CheckedStdout(program, action());

@@ -1,7 +1,9 @@
 // Errors of the command line and their exit codes.
 #pragma once
 
+#include <CLI/CLI.hpp>
 #include <functional>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -19,6 +21,18 @@ enum ExitCode : int {
 };
 
 using io::InputError;
+
+//! A command-line parse error as pmbc prints it: "pmbc: error: MESSAGE" on one line (line
+//! breaks in CLI11's text become spaces), then "Run with --help for more information.".
+[[nodiscard]] std::string FormatParseError(const std::string& message);
+
+//! What is wrong with the subcommand of `argv`, before CLI11 parses it: none given ("no
+//! subcommand given; the subcommands are: speciate, ...") or an unknown one ("unknown
+//! subcommand 'x'; the subcommands are: ..."), listed from `app`; nullopt when the first
+//! argument is a subcommand or a flag (--help, --version).
+[[nodiscard]] std::optional<std::string> SubcommandError(const CLI::App& app,
+                                                         int argc,
+                                                         const char* const* argv);
 
 //! Runs `action` and returns its exit code. An exception it throws is reported on standard
 //! error as "PROGRAM: error: ..." (InputError, std::invalid_argument: exit code 2) or

@@ -28,6 +28,14 @@ int main(int argc, char** argv) {
   AddEstimateCommand(app, action);
   AddEstimatorStudyCommand(app, action);
   AddReproduceCommand(app, action);
+  // CLI11's own parse errors (an unknown flag, a missing or extra value, a value its checks
+  // refuse) get pmbc's prefix, on one line, and exit code 2. [docs/errors.md]
+  app.failure_message(
+      [](const CLI::App*, const CLI::Error& e) { return FormatParseError(e.what()); });
+  if (auto err = SubcommandError(app, argc, argv)) {
+    std::cerr << FormatParseError(*err);
+    return kExitUsage;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -37,7 +45,13 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    app.exit(e);        // prints the message and the usage hint
+    if (app.get_subcommands().empty() && dynamic_cast<const CLI::RequiredError*>(&e)) {
+      // Only flags, no subcommand ("pmbc --bogus"): say so and list the subcommands.
+      const char* const bare[] = {argv[0]};
+      std::cerr << FormatParseError(SubcommandError(app, 1, bare).value_or(e.what()));
+      return kExitUsage;
+    }
+    app.exit(e);        // prints the message (FormatParseError) and the usage hint
     return kExitUsage;  // CLI11 would return 100+; every parse error is a usage error
   } catch (const pmbc::io::InputError& e) {
     std::cerr << "pmbc: error: " << e.what() << "\n";
