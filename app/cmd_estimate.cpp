@@ -90,7 +90,7 @@ Settings CheckSettings(const EstimateArgs& a) {
   s.ceres.residual = estimation::ParseResidualKind(a.residual);
   s.weights = ParseWeightSet("--weights", a.weights, ',');
   s.ceres.weights = s.weights;
-  s.ph_sd = FlagNumber("--ph-sd", a.ph_sd);
+  s.ph_sd = FlagNumberAtMost("--ph-sd", a.ph_sd, kMaxPhSd, "pH", "the pH scale's width");
   if (!(s.ph_sd > 0.0)) throw io::InputError("--ph-sd: " + a.ph_sd + " must be > 0 pH");
   s.ceres.ph_sd = s.ph_sd;
   s.ceres.covariance_scaling = a.covariance.empty()
@@ -99,7 +99,11 @@ Settings CheckSettings(const EstimateArgs& a) {
                                           : estimation::CovarianceScaling::kResidualVariance)
                                    : estimation::ParseCovarianceScaling(a.covariance);
   s.ceres.start = estimation::kStartNames.Parse(a.start, "--start");
-  s.base_concentration = FlagNumber("--base-concentration", a.base_concentration);
+  s.base_concentration = FlagNumberAtMost("--base-concentration",
+                                          a.base_concentration,
+                                          kMaxBaseConcentrationMolPerL,
+                                          "mol/L",
+                                          "plant.base_concentration's range");
   if (!(s.base_concentration > 0.0)) {
     throw io::InputError("--base-concentration: " + a.base_concentration + " must be > 0 mol/L");
   }

@@ -157,7 +157,8 @@ estimation::TrueWastewater Wastewater(const StudyArgs& a) {
   w.composition.weak_acid = FlagNumber("--weak-acid", a.weak_acid);
   w.composition.strong_acid = FlagNumber("--strong-acid", a.strong_acid);
   w.composition.salt = FlagNumber("--salt", a.salt);
-  w.dg_cal_per_mol = FlagNumber("--dg", a.dg);
+  w.dg_cal_per_mol =
+      FlagNumberIn("--dg", a.dg, -kMaxDgCalPerMol, kMaxDgCalPerMol, "cal/mol", "pKa -73 to 73");
   w.temperature_k = FlagNumber("--temperature", a.temperature);
   for (auto [flag, x] : {std::pair{"--weak-acid", w.composition.weak_acid},
                          std::pair{"--strong-acid", w.composition.strong_acid},
@@ -169,15 +170,31 @@ estimation::TrueWastewater Wastewater(const StudyArgs& a) {
   if (!(w.temperature_k > 0.0)) {
     throw io::InputError("--temperature: " + a.temperature + " must be > 0 K (absolute)");
   }
+  for (auto [flag, text] : {std::pair{"--weak-acid", &a.weak_acid},
+                            std::pair{"--strong-acid", &a.strong_acid},
+                            std::pair{"--salt", &a.salt}}) {
+    (void)FlagNumberIn(
+        flag, *text, 0.0, kMaxConcentrationMolPerL, "mol/L", "the influent levels' range");
+  }
+  (void)FlagNumberIn("--temperature",
+                     a.temperature,
+                     kMinTemperatureK,
+                     kMaxTemperatureK,
+                     "K",
+                     "the scenario temperatures' range");
   return w;
 }
 
 estimation::OperatingPoint Operating(const StudyArgs& a) {
   estimation::OperatingPoint op;
-  op.wastewater_flow_lpm = FlagNumber("--wastewater-flow", a.wastewater_flow);
-  op.base_flow_lpm = FlagNumber("--base-flow", a.base_flow);
+  const char* why = "the scenario keys' range";
+  // The lower bounds are Validate(op)'s (> 0, >= 0), with its messages; the split's too.
+  op.wastewater_flow_lpm =
+      FlagNumberAtMost("--wastewater-flow", a.wastewater_flow, kMaxFlowLpm, "L/min", why);
+  op.base_flow_lpm = FlagNumberAtMost("--base-flow", a.base_flow, kMaxFlowLpm, "L/min", why);
   op.split = FlagNumber("--split", a.split);
-  op.base_concentration = FlagNumber("--base-concentration", a.base_concentration);
+  op.base_concentration = FlagNumberAtMost(
+      "--base-concentration", a.base_concentration, kMaxBaseConcentrationMolPerL, "mol/L", why);
   if (auto e = estimation::Validate(op)) throw io::InputError(*e);
   return op;
 }
@@ -212,11 +229,13 @@ int RunMonteCarloMode(const StudyArgs& a) {
   } catch (const std::invalid_argument& e) {
     throw io::InputError(e.what());
   }
-  o.noise.meter_sd = FlagNumber("--meter-sd", a.meter_sd);
+  o.noise.meter_sd =
+      FlagNumberAtMost("--meter-sd", a.meter_sd, kMaxPhSd, "pH", "the pH scale's width");
   if (o.noise.meter_sd < 0.0)
     throw io::InputError("--meter-sd: " + a.meter_sd + " must be >= 0 pH");
   if (!a.fit_sd.empty()) {
-    o.fit_sd_override = FlagNumber("--fit-sd", a.fit_sd);
+    o.fit_sd_override =
+        FlagNumberAtMost("--fit-sd", a.fit_sd, kMaxPhSd, "pH", "the pH scale's width");
     if (!(*o.fit_sd_override > 0.0))
       throw io::InputError("--fit-sd: " + a.fit_sd + " must be > 0 pH");
   } else if (o.noise.meter_sd == 0.0) {
@@ -264,7 +283,7 @@ int RunIdentifiabilityMode(const StudyArgs& a) {
     if (c.form != estimation::StudyForm::kPh) continue;
     o.weight_sets.push_back(c.weights);
   }
-  o.ph_sd = FlagNumber("--ph-sd", a.ph_sd);
+  o.ph_sd = FlagNumberAtMost("--ph-sd", a.ph_sd, kMaxPhSd, "pH", "the pH scale's width");
   if (!(o.ph_sd > 0.0)) throw io::InputError("--ph-sd: " + a.ph_sd + " must be > 0 pH");
   o.setpoint_ph = Setpoint(a);
   o.base_concentration = o.operating_point.base_concentration;
@@ -291,16 +310,22 @@ int RunReplayMode(const StudyArgs& a) {
   if (!a.from.empty()) from = FlagNumber("--from", a.from);
   if (!a.to.empty()) to = FlagNumber("--to", a.to);
   estimation::StudyFitOptions fo;
-  fo.ph_sd = FlagNumber("--ph-sd", a.ph_sd);
+  fo.ph_sd = FlagNumberAtMost("--ph-sd", a.ph_sd, kMaxPhSd, "pH", "the pH scale's width");
   if (!(fo.ph_sd > 0.0)) throw io::InputError("--ph-sd: " + a.ph_sd + " must be > 0 pH");
   fo.setpoint_ph = Setpoint(a);
-  fo.base_concentration = FlagNumber("--base-concentration", a.base_concentration);
+  fo.base_concentration = FlagNumberAtMost("--base-concentration",
+                                           a.base_concentration,
+                                           kMaxBaseConcentrationMolPerL,
+                                           "mol/L",
+                                           "plant.base_concentration's range");
   if (!(fo.base_concentration > 0.0)) {
     throw io::InputError("--base-concentration: " + a.base_concentration + " must be > 0 mol/L");
   }
   fo.delta_method = false;
   const double out_of_step =
-      a.out_of_step.empty() ? 3.0 * fo.ph_sd : FlagNumber("--out-of-step", a.out_of_step);
+      a.out_of_step.empty()
+          ? 3.0 * fo.ph_sd
+          : FlagNumberIn("--out-of-step", a.out_of_step, 0.0, 14.0, "pH", "the pH scale's width");
 
   const io::CsvTable table = io::ReadCsvFile(a.run_path);
   const std::vector<scenario::RunCsvRow> rows = scenario::ReadRunCsv(table);

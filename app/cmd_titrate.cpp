@@ -59,7 +59,8 @@ double FlagConcentration(std::string_view flag, const std::string& text) {
     throw io::InputError(std::string(flag) + ": \"" + text +
                          "\" is negative; concentrations must be >= 0 mol/L");
   }
-  return value;
+  return FlagNumberIn(
+      flag, text, 0.0, kMaxConcentrationMolPerL, "mol/L", "the influent levels' range");
 }
 
 // "%.*g" of a double, for human summaries (the CSV uses FormatDouble).
@@ -90,11 +91,20 @@ int RunTitrate(const TitrateArgs& args) {
   acid.weak_acid = FlagConcentration("--weak-acid", args.weak_acid);
   acid.strong_acid = FlagConcentration("--strong-acid", args.strong_acid);
   acid.salt = FlagConcentration("--salt", args.salt);
-  const double dg = FlagNumber("--dg", args.dg);
+  const double dg =
+      FlagNumberIn("--dg", args.dg, -kMaxDgCalPerMol, kMaxDgCalPerMol, "cal/mol", "pKa -73 to 73");
   const double temperature = FlagNumber("--temperature", args.temperature);
   if (!(temperature > 0.0)) {
     throw io::InputError("--temperature: \"" + args.temperature +
                          "\" is not a temperature; it must be > 0 K (absolute)");
+  }
+  if (args.allow_extrapolation) {
+    (void)FlagNumberIn("--temperature",
+                       args.temperature,
+                       kMinTemperatureK,
+                       kMaxTemperatureK,
+                       "K",
+                       "the scenario temperatures' range, even with --allow-extrapolation");
   }
   if (!args.allow_extrapolation && !model::InsideWaterFitRange(temperature)) {
     throw io::InputError("--temperature: " + io::FormatDouble(temperature) +

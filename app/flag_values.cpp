@@ -8,6 +8,19 @@
 #include "io/atomic_file.hpp"
 
 namespace pmbc::app {
+namespace {
+
+//! " mol/L", or "" for no unit. (Appended, not "" + ...: GCC 12's -Wrestrict misfires on it.)
+std::string UnitSuffix(std::string_view unit) {
+  std::string u;
+  if (!unit.empty()) {
+    u.push_back(' ');
+    u.append(unit);
+  }
+  return u;
+}
+
+}  // namespace
 
 double FlagNumber(std::string_view flag, const std::string& text) {
   const io::ParsedNumber parsed = io::ParseNumberText(text);
@@ -16,6 +29,36 @@ double FlagNumber(std::string_view flag, const std::string& text) {
                          io::DescribeNumberProblem(text, parsed.problem));
   }
   return parsed.value;
+}
+
+double FlagNumberIn(std::string_view flag,
+                    const std::string& text,
+                    double min,
+                    double max,
+                    std::string_view unit,
+                    std::string_view why) {
+  const double value = FlagNumber(flag, text);
+  if (value < min || value > max) {
+    const std::string u = UnitSuffix(unit);
+    throw io::InputError(std::string(flag) + ": " + io::FormatDouble(value) + u + " is outside " +
+                         io::FormatDouble(min) + " to " + io::FormatDouble(max) + u + " (" +
+                         std::string(why) + ")");
+  }
+  return value;
+}
+
+double FlagNumberAtMost(std::string_view flag,
+                        const std::string& text,
+                        double max,
+                        std::string_view unit,
+                        std::string_view why) {
+  const double value = FlagNumber(flag, text);
+  if (value > max) {
+    const std::string u = UnitSuffix(unit);
+    throw io::InputError(std::string(flag) + ": " + io::FormatDouble(value) + u + " is above " +
+                         io::FormatDouble(max) + u + " (" + std::string(why) + ")");
+  }
+  return value;
 }
 
 long long FlagInteger(std::string_view flag,
