@@ -37,7 +37,8 @@ name = "k2"
 values = [0.014, 0.04]
 )";
 
-constexpr const char* kGoldenHeader = "case_id,case_index,k2,seed_index,seed,rng,status,iae,error\n";
+constexpr const char* kGoldenHeader =
+    "case_id,case_index,k2,seed_index,seed,rng,status,iae,error\n";
 
 // The study file and a golden file `golden` beside it.
 std::function<void(const ScratchDir&)> StudyAndGolden(const std::string& golden) {
@@ -185,8 +186,11 @@ const std::vector<SafetyCase>& Cases() {
        "run --scenario f.toml --out run.csv",
        2,
        "pmbc: error: --scenario 'f.toml' is not a regular file"},
-      {"a FIFO as the study", Fifo("s.toml"), "batch s.toml --db r.db", 2,
-       "pmbc: error: study file 's.toml' is not a regular file"},
+      {"a FIFO as the study",
+       Fifo("s.toml"),
+       "batch s.toml --db r.db",
+       2,
+       "pmbc: error: study 's.toml' is not a regular file"},
       // The golden file of --compare: checked before the db is opened or a case runs.
       {"--compare: a malformed measure cell",
        StudyAndGolden(std::string(kGoldenHeader) + "a,0,0.014,0,747,qbasic,ok,abc,\n"),
@@ -223,7 +227,8 @@ const std::vector<SafetyCase>& Cases() {
        [](const ScratchDir& dir) {
          WriteText(dir / "tiny.toml", kStudy);
          ASSERT_EQ(RunPmbc(dir, "batch tiny.toml --db r.db").exit_code, 0);
-         WriteText(dir / "golden.csv", std::string(kGoldenHeader) + "a,0,0.014,0,747,qbasic,ok,x,\n");
+         WriteText(dir / "golden.csv",
+                   std::string(kGoldenHeader) + "a,0,0.014,0,747,qbasic,ok,x,\n");
        },
        "batch tiny.toml --db r.db --compare golden.csv",
        2,

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <sstream>
 #include <string>
 
 #include "scenario/scenario.hpp"
@@ -64,9 +65,14 @@ TEST(ScenarioKeys, InfinityAndNanAreOutsideEveryNumericRange) {
     const std::string dotted = k.section + "." + k.name;
     for (const char* text : {"inf", "-inf", "nan"}) {
       Scenario s = BuiltinScenario("step");
-      const std::string value = k.type == ValueType::kNumbers
-                                    ? "[" + std::string(text) + ", " + text + ", " + text + "]"
-                                    : std::string(text);
+      // Through a stream: GCC 12's -Wrestrict misreads std::string's operator+ here.
+      std::ostringstream os;
+      if (k.type == ValueType::kNumbers) {
+        os << '[' << text << ", " << text << ", " << text << ']';
+      } else {
+        os << text;
+      }
+      const std::string value = os.str();
       try {
         SetScenarioKey(s, dotted, value, "--flag");
         ADD_FAILURE() << dotted << " = " << value << " was accepted";
