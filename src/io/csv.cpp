@@ -6,10 +6,13 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <istream>
 #include <memory>
 #include <ostream>
+#include <sstream>
 #include <stdexcept>
 #include <system_error>
+#include <utility>
 
 #include "io/atomic_file.hpp"
 #include "io/input_error.hpp"
@@ -97,62 +100,81 @@ double CsvTable::Number(const CsvRow& row, std::size_t column) const {
   return ParseNumber(row.cells.at(column), file, row.line, header.at(column));
 }
 
+CsvReader::CsvReader(std::istream& in, std::string file) : in_(&in), file_(std::move(file)) {
+  std::string line;
+  if (!NextLine(line)) {
+    throw InputError(file_ + ": the file is empty; expected a header row naming the columns");
+  }
+  std::vector<std::string> cells = SplitCells(line);
+  for (std::size_t i = 0; i < cells.size(); ++i) {
+    if (cells[i].empty()) {
+      throw InputError(NumberedCellLocation(file_, line_number_, i) +
+                       ": the column has no name; every header cell must name its column");
+    }
+    for (std::size_t j = 0; j < i; ++j) {
+      if (cells[j] == cells[i]) {
+        throw InputError(CellLocation(file_, line_number_, cells[i]) +
+                         ": the name appears twice in the header (columns " +
+                         std::to_string(j + 1) + " and " + std::to_string(i + 1) +
+                         "); rename or remove one");
+      }
+    }
+  }
+  header_ = std::move(cells);
+  header_line_ = line_number_;
+}
+
+bool CsvReader::NextLine(std::string& line) {
+  while (std::getline(*in_, line)) {
+    ++line_number_;
+    // A UTF-8 byte-order mark before the first line is ignored.
+    if (line_number_ == 1 && std::string_view(line).starts_with(kUtf8ByteOrderMark)) {
+      line.erase(0, kUtf8ByteOrderMark.size());
+    }
+    if (!line.empty() && line.back() == '\r') line.pop_back();  // CRLF line end
+    if (!Trim(line).empty()) return true;                       // blank lines are skipped
+  }
+  if (in_->bad()) throw InputError(file_ + ": reading the file failed");
+  return false;
+}
+
+bool CsvReader::Next(CsvRow& row) {
+  std::string line;
+  if (!NextLine(line)) return false;
+  std::vector<std::string> cells = SplitCells(line);
+  const std::size_t want = header_.size();
+  const std::string counts = "the row has " + std::to_string(cells.size()) +
+                             " cells but the header (line " + std::to_string(header_line_) +
+                             ") has " + std::to_string(want) + " columns";
+  if (cells.size() < want) {
+    throw InputError(CellLocation(file_, line_number_, header_[cells.size()]) + ": missing cell; " +
+                     counts);
+  }
+  if (cells.size() > want) {
+    throw InputError(NumberedCellLocation(file_, line_number_, want) + " (after '" +
+                     header_.back() + "'): extra cell " + Quoted(cells[want]) + "; " + counts);
+  }
+  row.line = line_number_;
+  row.cells = std::move(cells);
+  return true;
+}
+
+void CheckCsv(std::istream& in, const std::string& file) {
+  CsvReader reader(in, file);
+  CsvRow row;
+  while (reader.Next(row)) {
+  }
+}
+
 CsvTable ParseCsv(std::string_view text, const std::string& file) {
+  std::istringstream in{std::string(text)};
+  CsvReader reader(in, file);
   CsvTable table;
   table.file = file;
-  if (text.starts_with(kUtf8ByteOrderMark)) text.remove_prefix(kUtf8ByteOrderMark.size());
-  bool have_header = false;
-  int line_number = 0;
-  std::size_t start = 0;
-  while (start < text.size()) {
-    const std::size_t end = text.find('\n', start);
-    std::string_view line =
-        text.substr(start, end == std::string_view::npos ? std::string_view::npos : end - start);
-    start = (end == std::string_view::npos) ? text.size() : end + 1;
-    ++line_number;
-    if (line.ends_with('\r')) line.remove_suffix(1);  // CRLF line end
-    if (Trim(line).empty()) continue;                 // blank lines are skipped
-    std::vector<std::string> cells = SplitCells(line);
-
-    if (!have_header) {
-      for (std::size_t i = 0; i < cells.size(); ++i) {
-        if (cells[i].empty()) {
-          throw InputError(NumberedCellLocation(file, line_number, i) +
-                           ": the column has no name; every header cell must name its column");
-        }
-        for (std::size_t j = 0; j < i; ++j) {
-          if (cells[j] == cells[i]) {
-            throw InputError(CellLocation(file, line_number, cells[i]) +
-                             ": the name appears twice in the header (columns " +
-                             std::to_string(j + 1) + " and " + std::to_string(i + 1) +
-                             "); rename or remove one");
-          }
-        }
-      }
-      table.header = std::move(cells);
-      table.header_line = line_number;
-      have_header = true;
-      continue;
-    }
-
-    const std::size_t want = table.header.size();
-    const std::string counts = "the row has " + std::to_string(cells.size()) +
-                               " cells but the header (line " + std::to_string(table.header_line) +
-                               ") has " + std::to_string(want) + " columns";
-    if (cells.size() < want) {
-      throw InputError(CellLocation(file, line_number, table.header[cells.size()]) +
-                       ": missing cell; " + counts);
-    }
-    if (cells.size() > want) {
-      throw InputError(NumberedCellLocation(file, line_number, want) + " (after '" +
-                       table.header.back() + "'): extra cell " + Quoted(cells[want]) + "; " +
-                       counts);
-    }
-    table.rows.push_back({.line = line_number, .cells = std::move(cells)});
-  }
-  if (!have_header) {
-    throw InputError(file + ": the file is empty; expected a header row naming the columns");
-  }
+  table.header = reader.header();
+  table.header_line = reader.header_line();
+  CsvRow row;
+  while (reader.Next(row)) table.rows.push_back(std::move(row));
   return table;
 }
 

@@ -45,6 +45,42 @@ struct CsvTable {
   [[nodiscard]] double Number(const CsvRow& row, std::size_t column) const;
 };
 
+//! Reads a CSV stream row by row, with ParseCsv's dialect, checks and messages, so that a
+//! file of any length is read in memory independent of its length. The constructor reads up
+//! to and including the header; each Next() reads one data row.
+class CsvReader {
+ public:
+  //! Reads `in` up to the header; `file` names it in messages. Throws InputError when the
+  //! stream holds no header (the file is empty), a header name is empty or repeated, or
+  //! reading fails. `in` must outlive the reader.
+  CsvReader(std::istream& in, std::string file);
+
+  [[nodiscard]] const std::string& file() const { return file_; }
+  //! 1-based line number of the header row [-].
+  [[nodiscard]] int header_line() const { return header_line_; }
+  //! Column names, in file order, unique and non-empty.
+  [[nodiscard]] const std::vector<std::string>& header() const { return header_; }
+
+  //! Reads the next data row into `row` (blank lines skipped); false at the end of the
+  //! stream. Throws InputError (naming the file, the line and the column) when the row has
+  //! a different number of cells than the header, or when reading fails.
+  bool Next(CsvRow& row);
+
+ private:
+  // The next line that is not blank, its line end removed, into `line`; false at the end.
+  bool NextLine(std::string& line);
+
+  std::istream* in_;
+  std::string file_;
+  int line_number_ = 0;  // of the last line read
+  int header_line_ = 0;
+  std::vector<std::string> header_;
+};
+
+//! Reads `in` to its end with a CsvReader, throwing its first error (see ParseCsv); keeps
+//! nothing. `file` names the stream in messages.
+void CheckCsv(std::istream& in, const std::string& file);
+
 //! Parses CSV text; `file` names it in messages. Throws InputError (naming the file, the
 //! line and the column) when the text is empty, a header name is empty or repeated, or a
 //! row has a different number of cells than the header. A header without rows is valid.

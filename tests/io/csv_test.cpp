@@ -264,5 +264,39 @@ TEST(WriteCsvRow, OutputReadsBackAsTheSameTable) {
   EXPECT_EQ(t.Number(t.rows[0], 1), -2.5e-12);
 }
 
+TEST(CsvReader, ReadsRowByRowWhatParseCsvReadsWhole) {
+  const std::string text = "\xEF\xBB\xBF a ,b\r\n\n1,2\r\n \t \n3 , 4\n5,6";
+  const CsvTable whole = ParseCsv(text, "t.csv");
+  std::istringstream in(text);
+  CsvReader reader(in, "t.csv");
+  EXPECT_EQ(reader.header(), whole.header);
+  EXPECT_EQ(reader.header_line(), 1);
+  CsvRow row;
+  std::size_t n = 0;
+  while (reader.Next(row)) {
+    ASSERT_LT(n, whole.rows.size());
+    EXPECT_EQ(row.line, whole.rows[n].line);
+    EXPECT_EQ(row.cells, whole.rows[n].cells);
+    ++n;
+  }
+  EXPECT_EQ(n, 3u);
+  EXPECT_EQ(whole.rows.back().line, 6);
+}
+
+TEST(CsvReader, ThrowsABadRowsErrorOnlyWhenTheRowIsRead) {
+  std::istringstream in("a,b\n1,2\n3\n");
+  CsvReader reader(in, "t.csv");
+  CsvRow row;
+  EXPECT_TRUE(reader.Next(row));
+  EXPECT_EQ(InputErrorOf([&] { (void)reader.Next(row); }),
+            InputErrorOf([] { (void)ParseCsv("a,b\n1,2\n3\n", "t.csv"); }));
+  std::istringstream empty(" \n\n");
+  EXPECT_EQ(InputErrorOf([&] { CsvReader r(empty, "t.csv"); }),
+            "t.csv: the file is empty; expected a header row naming the columns");
+  std::istringstream bad("a,b\n1,2,3\n");
+  EXPECT_TRUE(Contains(InputErrorOf([&] { CheckCsv(bad, "t.csv"); }),
+                       "t.csv line 2, column 3 (after 'b'): extra cell \"3\""));
+}
+
 }  // namespace
 }  // namespace pmbc::io
