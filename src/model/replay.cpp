@@ -4,13 +4,14 @@
 
 namespace pmbc::model {
 
-EngineStats ReplayEach(std::span<const MixerInputs> inputs,
+EngineStats ReplayEach(const ReplaySource& next,
                        PlantEngine& engine,
                        const ReplayObserver& observer) {
-  for (std::size_t i = 0; i < inputs.size(); ++i) {
+  MixerInputs inputs;
+  for (std::size_t i = 0; next(inputs); ++i) {
     ReplayPass pass;
     try {
-      pass.values = engine.Step(inputs[i]);
+      pass.values = engine.Step(inputs);
     } catch (const EngineFailure& e) {
       ReplayResult counters;
       counters.stats = engine.stats();
@@ -20,6 +21,18 @@ EngineStats ReplayEach(std::span<const MixerInputs> inputs,
     observer(i, pass);
   }
   return engine.stats();
+}
+
+EngineStats ReplayEach(std::span<const MixerInputs> inputs,
+                       PlantEngine& engine,
+                       const ReplayObserver& observer) {
+  std::size_t k = 0;
+  const ReplaySource next = [&inputs, &k](MixerInputs& in) {
+    if (k == inputs.size()) return false;
+    in = inputs[k++];
+    return true;
+  };
+  return ReplayEach(next, engine, observer);
 }
 
 ReplayResult Replay(std::span<const MixerInputs> inputs, PlantEngine& engine) {

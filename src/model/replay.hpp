@@ -53,6 +53,17 @@ EngineStats ReplayEach(std::span<const MixerInputs> inputs,
                        PlantEngine& engine,
                        const ReplayObserver& observer);
 
+//! Where a replay takes its inputs, one pass at a time: fills in the next pass's inputs and
+//! returns true, or returns false when there are no more.
+using ReplaySource = std::function<bool(MixerInputs&)>;
+
+//! As ReplayEach above, taking the inputs one at a time from `next` (memory independent of
+//! the number of inputs too); pass i is the i-th input `next` gave. What `next` throws is
+//! passed on.
+EngineStats ReplayEach(const ReplaySource& next,
+                       PlantEngine& engine,
+                       const ReplayObserver& observer);
+
 //! As above with a new engine of `kind` for the plant `params`, from `initial`.
 ReplayResult Replay(std::span<const MixerInputs> inputs,
                     EngineKind kind,

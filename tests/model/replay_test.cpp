@@ -8,6 +8,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <memory>
+#include <stdexcept>
 #include <vector>
 
 #include "control/closed_loop.hpp"
@@ -119,6 +121,45 @@ TEST(Replay, ThesisAndExactEnginesDifferPointwiseOnIdenticalInputsByTheEulerErro
   EXPECT_GE(median, kMedianMin);
   EXPECT_LE(median, kMedianMax);
   EXPECT_LE(p99, kP99Max);
+}
+
+TEST(Replay, EachFromASourceStepsAsFromASpan) {
+  const Recording rec = Record(747, EngineKind::kThesis);
+  const std::vector<MixerInputs> first(rec.inputs.begin(), rec.inputs.begin() + 50);
+  const ReplayResult whole = Replay(first, EngineKind::kExact, PlantParams{});
+  const std::unique_ptr<PlantEngine> engine = MakeEngine(EngineKind::kExact, PlantParams{});
+  std::size_t k = 0;
+  const ReplaySource next = [&](MixerInputs& in) {
+    if (k == first.size()) return false;
+    in = first[k++];
+    return true;
+  };
+  std::vector<double> ph_out;
+  const EngineStats stats = ReplayEach(next, *engine, [&](std::size_t i, const ReplayPass& p) {
+    EXPECT_EQ(i, ph_out.size());
+    ph_out.push_back(p.values.ph[2]);
+  });
+  ASSERT_EQ(ph_out.size(), whole.passes.size());
+  for (std::size_t i = 0; i < ph_out.size(); ++i)
+    EXPECT_EQ(ph_out[i], whole.passes[i].values.ph[2]);
+  EXPECT_EQ(stats.steps, whole.stats.steps);
+}
+
+TEST(Replay, EachPassesOnWhatItsSourceThrows) {
+  const std::unique_ptr<PlantEngine> engine = MakeEngine(EngineKind::kExact, PlantParams{});
+  int given = 0;
+  std::size_t seen = 0;
+  const ReplaySource next = [&](MixerInputs& in) {
+    if (given == 3) throw std::runtime_error("row 4 is bad");
+    in = MixerInputs{};
+    in.influent.flow_lpm = 2.0;
+    in.influent.temperature_k = 298.0;
+    ++given;
+    return true;
+  };
+  EXPECT_THROW(ReplayEach(next, *engine, [&](std::size_t, const ReplayPass&) { ++seen; }),
+               std::runtime_error);
+  EXPECT_EQ(seen, 3u);
 }
 
 }  // namespace
