@@ -6,7 +6,6 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 
@@ -37,13 +36,11 @@ struct ReplayConfig {
   FlagValues thesis;  //!< the thesis engine's flags (keys of [thesis])
 };
 
-std::string ReadWholeFile(const std::string& path) {
+// Opens the inputs file for reading (twice over: checked, then replayed).
+std::ifstream OpenInputs(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw io::InputError("cannot read '" + path + "': no such file or not readable");
-  std::ostringstream os;
-  os << in.rdbuf();
-  if (in.bad()) throw io::InputError("reading '" + path + "' failed");
-  return os.str();
+  return in;
 }
 
 void AppendComposition(std::string& line, const model::MixerState& m) {
@@ -139,9 +136,14 @@ void AddReplayCommand(CLI::App& app, CommandAction& action) {
       const io::NamedPath out_path{"--out", cfg->out_path};
       const io::NamedPath summary_path{"--summary", cfg->summary_path};
       io::CheckPaths({{"inputs", cfg->inputs_path}}, {out_path, summary_path});
-      const scenario::RecordedInputs rec =
-          scenario::ParseInputsCsv(ReadWholeFile(cfg->inputs_path), cfg->inputs_path);
-      const bool blender = rec.plant.blender;
+      // The inputs, every row checked before the work, then read again row by row as the
+      // replay goes (memory independent of the file's length).
+      std::ifstream in = OpenInputs(cfg->inputs_path);
+      scenario::CheckInputsCsv(in, cfg->inputs_path);
+      in.clear();
+      in.seekg(0);
+      scenario::RecordedInputsReader reader(in, cfg->inputs_path);
+      const bool blender = reader.plant().blender;
 
       // The outputs, all or nothing: the states rows streamed to a temporary as the passes
       // complete, renamed at the end (with the summary) by Commit.
@@ -157,15 +159,18 @@ void AddReplayCommand(CLI::App& app, CommandAction& action) {
       const auto start = std::chrono::steady_clock::now();
       try {
         const std::unique_ptr<model::PlantEngine> engine =
-            model::MakeEngine(kind, rec.plant, model::ListingInitialState(), options);
-        stats =
-            model::ReplayEach(rec.inputs, *engine, [&](std::size_t i, const model::ReplayPass& p) {
-              io::ThrowIfInterrupted();
-              FormatStatesRow(line, rec.time_s[i], p, blender);
-              states.write(line.data(), static_cast<std::streamsize>(line.size()));
-              files.CheckStreams();
-              passes = i + 1;
-            });
+            model::MakeEngine(kind, reader.plant(), model::ListingInitialState(), options);
+        double time_s = 0.0;  // of the pass being replayed, as recorded
+        const model::ReplaySource next = [&](model::MixerInputs& inputs) {
+          return reader.Next(time_s, inputs);
+        };
+        stats = model::ReplayEach(next, *engine, [&](std::size_t i, const model::ReplayPass& p) {
+          io::ThrowIfInterrupted();
+          FormatStatesRow(line, time_s, p, blender);
+          states.write(line.data(), static_cast<std::streamsize>(line.size()));
+          files.CheckStreams();
+          passes = i + 1;
+        });
       } catch (const model::ReplayFailure& e) {
         stats = e.partial().stats;  // the passes before the failing sample are written
         failure = e.info();

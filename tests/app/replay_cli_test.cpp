@@ -162,6 +162,15 @@ TEST_F(ReplayCli, AMinimalHandWrittenFileReplaysWithTheThesisPlant) {
   EXPECT_EQ(ReadCsvText(Path("st.csv")).rows.size(), 2u);
 }
 
+// `n` consecutive passes from t = 0, 0.2 s apart (the thesis's dt), one a line.
+std::string LongRows(int n) {
+  std::string rows;
+  for (int i = 0; i < n; ++i) {
+    rows += std::to_string(0.2 * i) + ",2,0.666,0.444,0.05,0.0055,0.005,5000,298\n";
+  }
+  return rows;
+}
+
 struct BadCase {
   const char* name;
   std::string text;
@@ -205,6 +214,16 @@ TEST_F(ReplayCli, EveryBadInputsFileExitsTwoNamingTheLineAndColumnAndWritesNothi
       {"repeated column",
        "time_s,af_lpm,time_s\n",
        "in.csv line 1, column 'time_s': the name appears twice"},
+      // The rows are read twice, checked then replayed: a bad last row of a long file is
+      // found before any pass, and a problem of the CSV's form is reported before one of
+      // the contents, wherever each is (as when the file was read whole).
+      {"bad last row",
+       std::string(kHeader) + LongRows(2000) + "400,2,0.666,0.444,0.05,0.0055,0.005,5000,-1\n",
+       "in.csv line 2002, column 't_in_k': -1 K must be > 0"},
+      {"form before contents",
+       std::string(kHeader) + "0,-2,0.666,0.444,0.05,0.0055,0.005,5000,298\n" + LongRows(50) +
+           "0.2,2\n",
+       "in.csv line 53, column 'bf1_lpm': missing cell"},
   };
   for (const BadCase& c : cases) {
     Write("in.csv", c.text);
