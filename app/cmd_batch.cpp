@@ -21,6 +21,7 @@ namespace {
 constexpr int kMaxJobs = 256;
 
 int RunBatch(const BatchConfig& cfg) {
+  io::InstallInterruptHandlers();  // checked before every case
   if (cfg.jobs < 1 || cfg.jobs > kMaxJobs) {
     throw io::InputError("--jobs " + std::to_string(cfg.jobs) + ": choose 1 to " +
                          std::to_string(kMaxJobs));

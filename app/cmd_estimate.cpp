@@ -137,6 +137,7 @@ std::string Sig(double value, int digits) {
 }
 
 int RunEstimate(const EstimateArgs& a) {
+  io::InstallInterruptHandlers();  // checked before every fit
   const Settings s = CheckSettings(a);
   // Every path before any work: the outputs are distinct from the input and each other.
   io::CheckPaths({{"--in", a.in_path}}, {{"--out", a.out_path}, {"--curve", a.curve_path}});

@@ -219,6 +219,7 @@ void WriteSummary(const StudyArgs& a, const std::string& text, io::OutputFiles& 
 // ---- monte-carlo ----------------------------------------------------------------------
 
 int RunMonteCarloMode(const StudyArgs& a) {
+  io::InstallInterruptHandlers();  // checked at every fit
   estimation::MonteCarloOptions o;
   o.wastewater = Wastewater(a);
   o.operating_point = Operating(a);

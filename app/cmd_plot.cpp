@@ -66,6 +66,7 @@ void AddPlotCommand(CLI::App& app, CommandAction& action) {
       int status = 0;
       if (pid < 0 || ::waitpid(pid, &status, 0) < 0)
         throw std::runtime_error("cannot start " + python);
+      if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
       if (!WIFEXITED(status)) return static_cast<int>(kExitFailed);
       const int code = WEXITSTATUS(status);
       return code == 127 ? static_cast<int>(kExitFailed) : code;

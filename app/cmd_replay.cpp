@@ -112,6 +112,7 @@ void AddReplayCommand(CLI::App& app, CommandAction& action) {
   AddFlagOptions(*sub, IdaFlags(), cfg->ida);
   sub->callback([cfg, &action] {
     action = [cfg] {
+      io::InstallInterruptHandlers();  // checked at every pass
       model::EngineKind kind{};
       try {
         kind = model::ParseEngineKind(cfg->engine);

@@ -44,7 +44,8 @@ std::vector<std::string> SplitList(const std::string& text) {
 int RunReport(const ReportConfig& cfg) {
   // The db opened first (read only; its own message says how to make one), then every path
   // checked before any output: --out must not be the db.
-  if (std::filesystem::exists(cfg.db)) io::CheckInputFile({"db", cfg.db});  // not a FIFO
+  std::error_code exists_ec;
+  if (std::filesystem::exists(cfg.db, exists_ec)) io::CheckInputFile({"db", cfg.db});  // no FIFO
   const std::unique_ptr<batch::ResultsDb> db = batch::ResultsDb::OpenExisting(cfg.db);
   const bool to_stdout = cfg.out.empty() || cfg.out == "-";
   io::CheckPaths({{"db", cfg.db}}, {{"--out", to_stdout ? std::string() : cfg.out}});

@@ -10,6 +10,7 @@
 
 #include "cli_error.hpp"
 #include "commands.hpp"
+#include "io/interrupt.hpp"
 #include "io/output_files.hpp"
 #include "io/paths.hpp"
 #include "progress.hpp"
@@ -39,6 +40,7 @@ std::vector<std::string> SplitComma(const std::string& text) {
 }
 
 int RunReproduce(ReproduceConfig cfg) {
+  io::InstallInterruptHandlers();  // checked before every case
   reproduction::ReproduceOptions& o = cfg.options;
   o.engines = SplitComma(cfg.engines);
   for (const std::string& s : SplitComma(cfg.thesis_seeds)) {
@@ -70,19 +72,34 @@ int RunReproduce(ReproduceConfig cfg) {
   // files, --db-dir a folder that can be written, --out a file that can be written and none
   // of the studies or of the dbs kept in --db-dir.
   const bool to_stdout = cfg.out.empty() || cfg.out == "-";
+  // The dbs in --db-dir are outputs too (made or resumed), so --out may be none of them.
   std::vector<io::NamedPath> inputs;
+  std::vector<io::NamedPath> paths_out = {{"--out", to_stdout ? std::string() : cfg.out}};
   for (const std::string& name : reproduction::ReproductionStudies()) {
     inputs.push_back(
         {"--studies", (std::filesystem::path(o.studies_dir) / (name + ".toml")).string()});
     if (!o.db_dir.empty()) {
       for (const char* suffix : {".sqlite", "-pcg64.sqlite"}) {
-        const std::string db = (std::filesystem::path(o.db_dir) / (name + suffix)).string();
-        if (std::filesystem::exists(db)) inputs.push_back({"--db-dir", db});
+        paths_out.push_back(
+            {"--db-dir", (std::filesystem::path(o.db_dir) / (name + suffix)).string()});
       }
     }
   }
   io::CheckOutputFolder({"--db-dir", o.db_dir});
-  io::CheckPaths(inputs, {{"--out", to_stdout ? std::string() : cfg.out}});
+  if (!o.db_dir.empty()) {
+    std::error_code ec;
+    if (!std::filesystem::exists(o.db_dir, ec)) {
+      // Its dbs' folder is made by the work; until then they are checked by name only.
+      for (std::size_t i = 1; i < paths_out.size(); ++i) {
+        if (io::SameFile(paths_out[0].path, paths_out[i].path)) {
+          throw io::InputError("--out '" + cfg.out + "' is the same file as --db-dir's db '" +
+                               paths_out[i].path + "'; each output needs its own path");
+        }
+      }
+      paths_out.resize(1);
+    }
+  }
+  io::CheckPaths(inputs, paths_out);
   io::OutputFiles outputs;
   std::ostream* page = to_stdout ? &std::cout : &outputs.Open({"--out", cfg.out});
   const reproduction::Reproduction r = reproduction::Reproduce(o, std::cerr);

@@ -41,11 +41,14 @@ void AddRunCommand(CLI::App& app, CommandAction& action) {
       "--timing", cfg->timing, "add the wall-clock time to the summary (not reproducible)");
   sub->callback([cfg, &action] {
     action = [cfg] {
+      io::InstallInterruptHandlers();  // checked at every pass
       // Every path before any work: a scenario file given is an input (a name that is
       // neither built in nor a file gets LoadScenarioFile's message); the three outputs
       // are distinct from it and from each other.
       std::vector<io::NamedPath> inputs;
-      if (!scenario::IsBuiltinScenario(cfg->scenario) && std::filesystem::exists(cfg->scenario)) {
+      std::error_code exists_ec;
+      if (!scenario::IsBuiltinScenario(cfg->scenario) &&
+          std::filesystem::exists(cfg->scenario, exists_ec)) {
         inputs.push_back({"--scenario", cfg->scenario});
       }
       const io::NamedPath csv_path{"--out", cfg->csv_path};

@@ -59,6 +59,8 @@ int main(int argc, char** argv) {
     return kExitUsage;
   }
   if (!action) return kExitUsage;
-  pmbc::io::InstallInterruptHandlers();
+  // A closed pipe is a failed write (exit 1, temporaries removed), not a silent death. The
+  // commands whose work checks the signal flag install its handler themselves.
+  pmbc::io::IgnoreSigpipe();
   return RunReportingErrors("pmbc", action);
 }

@@ -7,13 +7,17 @@
 namespace pmbc::io {
 namespace {
 
-volatile std::sig_atomic_t g_signal = 0;
+// Lock-free, so both safe in a signal handler and free of data races with the batch runner's
+// worker threads, which read it.
+std::atomic<int> g_signal{0};
+static_assert(std::atomic<int>::is_always_lock_free);
 std::atomic<bool> g_installed{false};
 
 // Only records the signal (the first one: a signal sent to the process and to its group, as
 // timeout(1) and job control do, arrives twice and must not end the process half-way).
 extern "C" void OnSignal(int signal) {
-  if (g_signal == 0) g_signal = signal;
+  int none = 0;
+  g_signal.compare_exchange_strong(none, signal);
 }
 
 }  // namespace
@@ -22,6 +26,7 @@ Interrupted::Interrupted(int signal)
     : std::runtime_error(std::string("interrupted by ") +
                          (signal == SIGINT    ? "SIGINT"
                           : signal == SIGTERM ? "SIGTERM"
+                          : signal == SIGHUP  ? "SIGHUP"
                                               : "signal " + std::to_string(signal)) +
                          "; the work stopped at its next step and removed its temporary files"),
       signal_(signal) {}
@@ -34,15 +39,18 @@ void InstallInterruptHandlers() {
   action.sa_flags = 0;  // no SA_RESTART: a blocking read returns EINTR
   sigaction(SIGINT, &action, nullptr);
   sigaction(SIGTERM, &action, nullptr);
+  sigaction(SIGHUP, &action, nullptr);
 }
 
-int PendingSignal() { return static_cast<int>(g_signal); }
+void IgnoreSigpipe() { std::signal(SIGPIPE, SIG_IGN); }
+
+int PendingSignal() { return g_signal.load(); }
 
 void ThrowIfInterrupted() {
   const int signal = PendingSignal();
   if (signal != 0) throw Interrupted(signal);
 }
 
-void ClearPendingSignal() { g_signal = 0; }
+void ClearPendingSignal() { g_signal.store(0); }
 
 }  // namespace pmbc::io

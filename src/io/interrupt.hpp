@@ -10,7 +10,7 @@
 namespace pmbc::io {
 
 //! The work stopped on a signal. The command line exits with 128 + signal() (130 for
-//! SIGINT, 143 for SIGTERM).
+//! SIGINT, 143 for SIGTERM, 129 for SIGHUP).
 class Interrupted : public std::runtime_error {
  public:
   explicit Interrupted(int signal);
@@ -20,8 +20,14 @@ class Interrupted : public std::runtime_error {
   int signal_;
 };
 
-//! Installs the handler of SIGINT and SIGTERM (once per process; later calls do nothing).
+//! Installs the handler of SIGINT, SIGTERM and SIGHUP (once per process; later calls do
+//! nothing). Only a command whose work calls ThrowIfInterrupted installs it: any other is
+//! ended by the signal at once (and has no temporary open while it computes).
 void InstallInterruptHandlers();
+
+//! Ignores SIGPIPE, so that writing to a closed pipe fails (EPIPE) as a write error, exit 1,
+//! with the temporaries removed, instead of ending the process.
+void IgnoreSigpipe();
 
 //! The signal received and not yet acted on, or 0.
 [[nodiscard]] int PendingSignal();

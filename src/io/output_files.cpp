@@ -21,11 +21,6 @@ std::string Named(const NamedPath& p) {
   return (p.flag.empty() ? std::string() : p.flag + " ") + "'" + p.path + "'";
 }
 
-bool IsDevice(const std::string& path) {
-  struct stat st {};
-  return ::stat(path.c_str(), &st) == 0 && !S_ISREG(st.st_mode) && !S_ISDIR(st.st_mode);
-}
-
 }  // namespace
 
 OutputFiles::~OutputFiles() { Discard(); }
@@ -33,7 +28,7 @@ OutputFiles::~OutputFiles() { Discard(); }
 std::ostream& OutputFiles::Open(const NamedPath& output) {
   File& f = files_.emplace_back();
   f.target = output;
-  if (!IsDevice(output.path)) {
+  if (!WrittenInPlace(output.path)) {
     f.temporary = output.path + ".tmp." + std::to_string(::getpid());
   }
   f.buffer = std::make_unique<char[]>(kBufferBytes);
@@ -41,8 +36,10 @@ std::ostream& OutputFiles::Open(const NamedPath& output) {
   const std::string& open_path = f.temporary.empty() ? output.path : f.temporary;
   f.stream.open(open_path, std::ios::binary | std::ios::trunc);
   if (!f.stream) {
-    const std::string why = std::strerror(errno);
+    const int err = errno;
+    const std::string why = std::strerror(err);
     files_.pop_back();
+    if (err == EINTR) ThrowIfInterrupted();  // a signal while opening a FIFO
     throw InputError("cannot write " + Named(output) + ": " + why +
                      "; check that its folder exists and is writable");
   }

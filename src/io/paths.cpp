@@ -38,7 +38,28 @@ std::string Resolved(const std::string& path) {
   return p.string();
 }
 
+bool UnderDevOrProc(const fs::path& p) {
+  const std::string s = p.lexically_normal().string();
+  return s.rfind("/dev/", 0) == 0 || s.rfind("/proc/", 0) == 0;
+}
+
 }  // namespace
+
+bool WrittenInPlace(const std::string& path) {
+  struct stat st {};
+  if (StatOf(path, st) && IsDevice(st)) return true;
+  std::error_code ec;
+  fs::path p = fs::absolute(path, ec);
+  if (ec) return false;
+  for (int hop = 0; hop < 40; ++hop) {  // the symlink chain, as the kernel follows it
+    if (UnderDevOrProc(p)) return true;
+    if (!fs::is_symlink(p, ec)) return false;
+    const fs::path target = fs::read_symlink(p, ec);
+    if (ec) return false;
+    p = target.is_absolute() ? target : p.parent_path() / target;
+  }
+  return false;
+}
 
 void CheckInputFile(const NamedPath& input) {
   if (input.path.empty()) return;
@@ -66,7 +87,7 @@ void CheckOutputFile(const NamedPath& output) {
       throw InputError(Named(output) + " is a folder; give a file name (e.g. " +
                        (fs::path(output.path) / "out.csv").string() + ")");
     }
-    if (IsDevice(st)) return;  // /dev/null, /dev/stdout, a FIFO: written in place
+    if (WrittenInPlace(output.path)) return;  // /dev/null, /dev/stdout, a FIFO: in place
     if (::access(output.path.c_str(), W_OK) != 0) {
       throw InputError(Named(output) + " exists and is read-only; choose another path");
     }
@@ -117,13 +138,9 @@ bool SameFile(const std::string& a, const std::string& b) {
 void CheckPaths(const std::vector<NamedPath>& inputs, const std::vector<NamedPath>& outputs) {
   for (const NamedPath& in : inputs) CheckInputFile(in);
   for (const NamedPath& out : outputs) CheckOutputFile(out);
-  auto is_device = [](const std::string& path) {
-    struct stat st {};
-    return StatOf(path, st) && IsDevice(st);
-  };
   for (std::size_t i = 0; i < outputs.size(); ++i) {
     const NamedPath& out = outputs[i];
-    if (out.path.empty() || is_device(out.path)) continue;
+    if (out.path.empty() || WrittenInPlace(out.path)) continue;
     for (const NamedPath& in : inputs) {
       if (!in.path.empty() && SameFile(out.path, in.path)) {
         throw InputError(Named(out) + " is the same file as the input " + Named(in) +

@@ -26,6 +26,12 @@ void CheckInputFile(const NamedPath& input);
 //! naming the flag and the path.
 void CheckOutputFile(const NamedPath& output);
 
+//! True when `path` is written in place rather than through a temporary and a rename: a
+//! device, a FIFO or a socket, or a path that is or leads (through symlinks) into /dev/ or
+//! /proc/ (/dev/stdout, /dev/fd/1, /proc/self/fd/1: renaming over them would replace the
+//! link, not write the file standard output goes to).
+[[nodiscard]] bool WrittenInPlace(const std::string& path);
+
 //! Checks that `folder.path` is a folder this process can write files in, or that it does
 //! not exist and its parent is such a folder (it will be created). Throws InputError.
 void CheckOutputFolder(const NamedPath& folder);

@@ -183,6 +183,16 @@ std::vector<SafetyCase> Cases() {
        "reproduce --studies '" PMBC_SOURCE_DIR "/studies' --db-dir f.txt",
        2,
        "pmbc: error: --db-dir 'f.txt' is not a folder"},
+      {"reproduce --out one of the dbs it keeps in --db-dir",
+       [](const ScratchDir& dir) { fs::create_directory(dir / "dbs"); },
+       "reproduce --studies '" PMBC_SOURCE_DIR "/studies' --db-dir dbs --out dbs/table-6-4.sqlite",
+       2,
+       "pmbc: error: --db-dir 'dbs/table-6-4.sqlite' is the same file as --out"},
+      {"reproduce --out one of the dbs of a --db-dir still to make",
+       nullptr,
+       "reproduce --studies '" PMBC_SOURCE_DIR "/studies' --db-dir new --out new/table-6-4.sqlite",
+       2,
+       "pmbc: error: --out 'new/table-6-4.sqlite' is the same file as --db-dir's db"},
       {"reproduce without its studies",
        nullptr,
        "reproduce --studies nodir --out p.md",
@@ -264,6 +274,31 @@ TEST(DataSafety, ABatchStoppedBySigintResumes) {
   ASSERT_EQ(rerun.exit_code, 0) << rerun.err;
   EXPECT_FALSE(Contains(rerun.out, " 0 already in b.sqlite"));
   EXPECT_TRUE(Contains(rerun.out, "holds 400 of 400 cases: 400 ok"));
+}
+
+// A closed pipe (`| head`) is a failed write: exit 1, and no temporary left behind.
+TEST(DataSafety, AClosedPipeIsAFailedWriteAndLeavesNoTemporary) {
+  ScratchDir dir;
+  const RunResult r = RunInWork(dir,
+                                "bash -c \"set -o pipefail; '" PMBC_EXE
+                                "' run --duration 2000 --out /dev/stdout --summary s.json "
+                                "--record-inputs ri.csv | head -c 100 >/dev/null\"");
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_TRUE(Contains(r.err, "pmbc: failed: writing --out '/dev/stdout' failed")) << r.err;
+  EXPECT_TRUE(dir.WorkEntries().empty());
+}
+
+// A symlink into /proc (or /dev/stdout itself) is written in place: the link stays a link and
+// the rows go where standard output goes (appended here, >>, as the run's own line is).
+TEST(DataSafety, AnOutputLinkedToStandardOutputIsWrittenInPlace) {
+  ScratchDir dir;
+  fs::create_symlink("/proc/self/fd/1", dir / "so");
+  const RunResult r =
+      RunInWork(dir, "bash -c \"'" PMBC_EXE "' run --duration 2 --out so >> f.csv\"");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(fs::is_symlink(dir / "so"));
+  EXPECT_TRUE(Contains(ReadText(dir / "f.csv"), "time_s,set_point,"));
+  EXPECT_EQ(dir.WorkEntries(), (std::vector<std::string>{"f.csv", "so"}));
 }
 
 }  // namespace

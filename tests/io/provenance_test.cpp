@@ -6,7 +6,6 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
-#include <regex>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -27,7 +26,12 @@ std::string ReadSource(const std::string& rel) {
 TEST(Provenance, RevisionIsOneWordOfGitDescribeOrUnknown) {
   const std::string r(Revision());
   // `git describe --always --dirty`: a tag with -N-gHASH, or an abbreviated hash; -dirty.
-  EXPECT_TRUE(r == "unknown" || std::regex_match(r, std::regex(R"([-+._/A-Za-z0-9]+)"))) << r;
+  // (Checked without std::regex: GCC 12 warns inside <regex> under ASan, an error in CI.)
+  const bool one_word =
+      !r.empty() &&
+      r.find_first_not_of("-+._/ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789") ==
+          std::string::npos;
+  EXPECT_TRUE(r == "unknown" || one_word) << r;
   EXPECT_FALSE(r.empty());
   EXPECT_FALSE(BuildType().empty());
   EXPECT_FALSE(Compiler().empty());
@@ -57,10 +61,13 @@ TEST(Provenance, EveryKeyHasAValueAndOthersAreRefused) {
 // The script keeps its own copy of the list (it runs without pmbc): the two must agree.
 TEST(Provenance, CompareOutputsScriptListsTheSameKeys) {
   const std::string script = ReadSource("scripts/compare-outputs.sh");
-  std::smatch m;
-  ASSERT_TRUE(std::regex_search(script, m, std::regex(R"(\nPROVENANCE_KEYS=\(([^)]*)\))")))
-      << "no PROVENANCE_KEYS=(...) line in scripts/compare-outputs.sh";
-  std::istringstream words(m[1].str());
+  const std::string start = "\nPROVENANCE_KEYS=(";
+  const std::size_t at = script.find(start);
+  ASSERT_NE(at, std::string::npos) << "no PROVENANCE_KEYS=(...) line in scripts/compare-outputs.sh";
+  const std::size_t open = at + start.size();
+  const std::size_t close = script.find(')', open);
+  ASSERT_NE(close, std::string::npos);
+  std::istringstream words(script.substr(open, close - open));
   std::vector<std::string> listed;
   for (std::string w; words >> w;) listed.push_back(w);
   const std::vector<std::string> expected(kProvenanceKeys.begin(), kProvenanceKeys.end());

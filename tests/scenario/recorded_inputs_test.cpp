@@ -96,7 +96,8 @@ TEST(RecordedInputsReader, GivesTheRowsAndThePlantParseInputsCsvGives) {
 }
 
 TEST(RecordedInputsReader, ReportsTheFirstProblemOnlyWhenItsRowIsRead) {
-  std::istringstream in(std::string(kHeader) + Rows(3) + "0.6,-1,0.666,0.444,0.05,0.0055,0.005,5000,298\n");
+  std::istringstream in(std::string(kHeader) + Rows(3) +
+                        "0.6,-1,0.666,0.444,0.05,0.0055,0.005,5000,298\n");
   RecordedInputsReader reader(in, "in.csv");
   double t = 0.0;
   model::MixerInputs u;
