@@ -39,6 +39,11 @@ void Reject(const EstimateReadOptions& s, const std::string& problem, int& skipp
   ++skipped;
 }
 
+//! The run's controller had a fictitious-acid model in this pass (not the PI baseline).
+bool HasModel(const RunCsvRow& row) {
+  return std::isfinite(row.af_fict) && std::isfinite(row.dg_fict);
+}
+
 }  // namespace
 
 // The run CSV: each row in the window is three readings, as the controller fitted them.
@@ -60,8 +65,14 @@ std::vector<estimation::ReadingGroup> RunCsvGroups(const io::CsvTable& t,
     const estimation::EstimationData d = ControllerData(row, before);
     estimation::ReadingGroup g;
     g.run_data = d;
-    g.start = {.af = before.af_fict, .dgf = before.dg_fict};
-    g.controller_after = estimation::FictitiousAcid{.af = row.af_fict, .dgf = row.dg_fict};
+    // A run without the controller's model (the PI baseline: af_fict, dg_fict nan) is
+    // fitted from the readings alone; AdaptPar and --start previous then start from the
+    // listing's initial model (afic, gfic), where the PMBC controller starts.
+    g.start = HasModel(before)
+                  ? estimation::FictitiousAcid{.af = before.af_fict, .dgf = before.dg_fict}
+                  : estimation::kInitialAcid;
+    if (HasModel(row))
+      g.controller_after = estimation::FictitiousAcid{.af = row.af_fict, .dgf = row.dg_fict};
     for (const estimation::Observation& o : estimation::Observations(d, s.weights)) {
       g.readings.push_back({.line = row.line, .time_s = row.time_s, .obs = o});
     }

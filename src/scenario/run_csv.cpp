@@ -1,6 +1,7 @@
 #include "scenario/run_csv.hpp"
 
 #include <cmath>
+#include <limits>
 
 #include "io/atomic_file.hpp"
 #include "io/input_error.hpp"
@@ -55,6 +56,14 @@ constexpr std::string_view kReadColumns[] = {
     "ph_mid_filt", "ph_out_filt", "e_mid_est",   "e_out_est",     "t_in_k",
     "t_mid_k",     "t_out_k",     "af_lpm",      "base_flow_lpm", "split",
     "af_fict",     "dg_fict",     "af_filt_lpm", "bf_filt_lpm",   "adapted"};
+
+//! "nan" (or "-nan"), as io::FormatDouble writes a NaN, with spaces around it.
+bool IsNanCell(std::string_view cell) {
+  while (!cell.empty() && cell.front() == ' ') cell.remove_prefix(1);
+  while (!cell.empty() && cell.back() == ' ') cell.remove_suffix(1);
+  if (!cell.empty() && (cell.front() == '-' || cell.front() == '+')) cell.remove_prefix(1);
+  return cell == "nan" || cell == "NaN" || cell == "NAN";
+}
 
 // Read when present (RunCsvRow::setpoint_ph).
 constexpr std::string_view kSetpointColumn = "set_point";
@@ -135,11 +144,16 @@ std::optional<std::string> ReadRunRow(const io::CsvTable& t, const io::CsvRow& i
     const std::size_t col = t.ColumnIndex(name);
     const std::string& cell = in.cells[col];
     const std::string where = io::CellLocation(t.file, in.line, name);
+    const std::string_view n(name);
     const io::ParsedNumber p = io::ParseNumberText(cell);
+    // A run without a fictitious-acid model (the PI baseline) writes nan for it (docs/cli.md).
+    if ((n == "af_fict" || n == "dg_fict") && IsNanCell(cell)) {
+      v[i] = std::numeric_limits<double>::quiet_NaN();
+      continue;
+    }
     if (p.problem != io::NumberProblem::kNone)
       return where + ": " + io::DescribeNumberProblem(cell, p.problem);
     const double x = p.value;
-    const std::string_view n(name);
     if (n.starts_with("ph_") && !(x >= 0.0 && x <= 14.0)) {
       return where + ": pH " + io::FormatDouble(x) + " is outside 0-14";
     }

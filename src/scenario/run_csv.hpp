@@ -58,10 +58,11 @@ struct RunCsvRow {
   std::array<double, 3> ph_filt{};   //!< ph_in_filt, ph_mid_filt, ph_out_filt [-]
   std::array<double, 3> base_est{};  //!< 0, e_mid_est, e_out_est [mol/L]
   double t_in_k = 298.0, t_mid_k = 298.0, t_out_k = 298.0;  //!< [K]
-  double af_lpm = 2.0;                            //!< true wastewater flow of the pass [L/min]
-  double base_flow_lpm = 1.11;                    //!< valve output after the pass [L/min]
-  double split = 0.6;                             //!< the split after the pass [-]
-  double af_fict = estimation::kInitialAcid.af;   //!< the model after the pass [mol/L]
+  double af_lpm = 2.0;          //!< true wastewater flow of the pass [L/min]
+  double base_flow_lpm = 1.11;  //!< valve output after the pass [L/min]
+  double split = 0.6;           //!< the split after the pass [-]
+  //! the model after the pass [mol/L]; NaN (and dg_fict too) when the run has none (PI)
+  double af_fict = estimation::kInitialAcid.af;
   double dg_fict = estimation::kInitialAcid.dgf;  //!< [cal/mol]
   double af_filt_lpm = 2.0, bf_filt_lpm = 1.11;   //!< filtered flows [L/min]
   bool adapted = false;                           //!< the estimator ran in this pass
