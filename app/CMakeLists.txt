@@ -14,6 +14,7 @@ add_library(pmbc_cli STATIC
   cmd_scenario_keys.cpp
   cmd_speciate.cpp
   cmd_titrate.cpp
+  cli.cpp
   flag_values.cpp
   progress.cpp
   run_config.cpp

@@ -21,17 +21,18 @@ constexpr std::size_t kFailuresListed = 10;
 }  // namespace
 
 void AddBatchFlags(CLI::App& sub, BatchConfig& cfg, bool threads) {
-  sub.add_option("study", cfg.study, "the study file (TOML, docs/batch.md)")->required();
+  AddInputFile(sub, cfg.study_input, "study", "the study file (TOML, docs/batch.md)");
   sub.add_option("--db",
                  cfg.db,
                  "results db (SQLite; created, or resumed when it holds this study); "
-                 "without it the results are kept in memory only");
+                 "without it the results are kept in memory only")
+      ->type_name("FILE")
+      ->default_str("(memory)");
   if (threads)
-    sub.add_option("--jobs,-j", cfg.jobs, "threads running cases")->capture_default_str();
-  sub.add_option("--progress",
-                 cfg.progress,
-                 "auto (a bar when stderr is a terminal, else a line per 10 %), bar, lines or none")
-      ->capture_default_str();
+    sub.add_option("--jobs,-j", cfg.jobs, "threads running cases")
+        ->type_name("INTEGER")
+        ->capture_default_str();
+  AddProgressOption(sub, cfg.progress, ProgressMode::kLines);
   sub.add_flag("--retry-failed",
                cfg.retry_failed,
                "drop the failed cases stored in --db and run them again");
@@ -41,22 +42,28 @@ void AddBatchFlags(CLI::App& sub, BatchConfig& cfg, bool threads) {
   sub.add_flag(
       "--list", cfg.list, "print the study's cases as CSV (id, coordinates, seed) and run nothing");
   sub.add_option(
-      "--compare",
-      cfg.compare,
-      "golden CSV (pmbc report --per-case --csv) to compare with; exit 3 when a number moved");
+         "--compare",
+         cfg.compare,
+         "golden CSV (pmbc report --per-case --csv) to compare with; exit 3 when a number moved")
+      ->type_name("FILE")
+      ->default_str("(none)");
   sub.add_option(
          "--tolerance", cfg.tolerance, "per-measure tolerances, e.g. iae=abs:1e-3,default=rel:1e-9")
+      ->type_name("LIST")
       ->capture_default_str();
 }
 
 void FinishBatchFlags(CLI::App& sub, BatchConfig& cfg) {
+  FinishInputFile(cfg.study_input);
+  cfg.study = cfg.study_input.path;
+  cfg.study_name = cfg.study_input.name;
   cfg.tolerance_given = sub.count("--tolerance") > 0;
 }
 
 BatchPlan ReadBatch(const BatchConfig& cfg) {
   // Every path before the work: the study and the golden file are readable files, the db is
   // a file that can be written (a db that exists is resumed) and is neither of them.
-  io::CheckPaths({{"study", cfg.study}, {"--compare", cfg.compare}}, {{"--db", cfg.db}});
+  io::CheckPaths({{cfg.study_name, cfg.study}, {"--compare", cfg.compare}}, {{"--db", cfg.db}});
   BatchPlan plan;
   plan.cfg = cfg;
   plan.progress_mode = ParseProgressMode(cfg.progress);

@@ -14,6 +14,7 @@
 #include "batch/golden.hpp"
 #include "batch/results_db.hpp"
 #include "batch/study.hpp"
+#include "cli.hpp"
 #include "io/csv.hpp"
 #include "progress.hpp"
 
@@ -21,7 +22,9 @@ namespace pmbc::app {
 
 //! The flags of `pmbc batch` (docs/batch.md).
 struct BatchConfig {
+  InputFile study_input;  //!< the argument or --in
   std::string study;
+  std::string study_name = "study";  //!< how messages name it: "study" or "--in"
   std::string db;
   int jobs = 1;  //!< threads (the threaded runner only)
   std::string progress = "auto";

@@ -48,8 +48,8 @@ void FinishInputFile(InputFile& in) {
                                "' and with --in '" + in.flag + "'; give it once");
   }
   if (!as_argument && !as_flag) {
-    throw CLI::ValidationError(name + " is required (as the argument " + name +
-                               " or with --in " + name + ")");
+    throw CLI::ValidationError(name + " is required (as the argument " + name + " or with --in " +
+                               name + ")");
   }
   in.path = as_flag ? in.flag : in.positional;
   in.name = as_flag ? "--in" : name;

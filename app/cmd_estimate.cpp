@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "cli.hpp"
 #include "cli_error.hpp"
 #include "commands.hpp"
 #include "common/name_table.hpp"
@@ -32,6 +33,7 @@
 #include "io/output_files.hpp"
 #include "io/paths.hpp"
 #include "model/water.hpp"
+#include "progress.hpp"
 #include "scenario/estimate_csv.hpp"
 #include "scenario/run_csv.hpp"
 
@@ -44,7 +46,9 @@ constexpr NameTable<Dilution> kDilutionNames{
     {{Dilution::kFromBase, "from-base"}, {Dilution::kNone, "none"}}};
 
 struct EstimateArgs {
+  InputFile input;  //!< the argument or --in
   std::string in_path;
+  std::string in_name = "--in";  //!< how the messages name the input
   std::string out_path;
   std::string curve_path;
   std::string from;
@@ -62,6 +66,7 @@ struct EstimateArgs {
   std::string base_concentration = "0.1";
   std::string dilution = "from-base";
   std::string curve_points = "201";
+  std::string progress = "auto";
   bool ceres_only_given = false;  // --residual, --covariance or --start given
 };
 
@@ -75,6 +80,7 @@ struct Settings {
   double base_concentration = 0.1;
   bool dilution_from_base = true;
   int curve_points = 201;
+  ProgressMode progress = ProgressMode::kAuto;
 };
 
 Settings CheckSettings(const EstimateArgs& a) {
@@ -112,6 +118,7 @@ Settings CheckSettings(const EstimateArgs& a) {
   }
   s.dilution_from_base = kDilutionNames.Parse(a.dilution, "--dilution") == Dilution::kFromBase;
   s.curve_points = static_cast<int>(FlagInteger("--curve-points", a.curve_points, 2, 100000));
+  s.progress = ParseProgressMode(a.progress);
   return s;
 }
 
@@ -140,7 +147,7 @@ int RunEstimate(const EstimateArgs& a) {
   io::InstallInterruptHandlers();  // checked before every fit
   const Settings s = CheckSettings(a);
   // Every path before any work: the outputs are distinct from the input and each other.
-  io::CheckPaths({{"--in", a.in_path}}, {{"--out", a.out_path}, {"--curve", a.curve_path}});
+  io::CheckPaths({{a.in_name, a.in_path}}, {{"--out", a.out_path}, {"--curve", a.curve_path}});
   const io::CsvTable table = io::ReadCsvFile(a.in_path);
   const bool run_csv = scenario::IsRunCsv(table);
   if (!run_csv && a.adapted_only) {
@@ -190,6 +197,10 @@ int RunEstimate(const EstimateArgs& a) {
   const std::string residual = s.thesis ? std::string("inverted") : a.residual;
   int n_est = 0, n_not = 0, n_no = 0;
   std::optional<estimation::BatchOutcome> last;  // the outcome, when there is one fit
+  // On standard error only: the outputs do not depend on it.
+  Progress progress(
+      static_cast<int>(groups.size()), s.progress, QuietOffTerminal("pmbc estimate", "fits"));
+  int fitted = 0;
   for (const estimation::ReadingGroup& g : groups) {
     io::ThrowIfInterrupted();
     estimation::BatchOutcome o = estimation::FitGroup(g, fit);
@@ -199,7 +210,9 @@ int RunEstimate(const EstimateArgs& a) {
     files.CheckStreams();
     (o.result == "estimate" ? n_est : o.result == "not_identifiable" ? n_not : n_no)++;
     last = std::move(o);
+    progress.Update(++fitted);
   }
+  progress.Finish();
   files.Commit();
 
   int n_read = 0;
@@ -247,17 +260,21 @@ void AddEstimateCommand(CLI::App& app, CommandAction& action) {
   sub->footer(
       "Input: a point log (point = in|mid|out, ph, base_mol_per_l, temperature_k; optional "
       "time_s, dilution) or a pmbc run CSV (ph_*_filt, e_*_est, t_in_k, t_out_k, filtered "
-      "flows, split).\nExit codes: 0 ok (also when not identifiable: see the result column), "
-      "2 usage or input error (no file written). See docs/cli.md.");
-  sub->add_option("--in", args->in_path, "input CSV: a point log or a pmbc run CSV")
-      ->required()
-      ->type_name("FILE");
+      "flows, split; a PI run's too: its af_fict is nan).\nThe exit code is 0 also when the "
+      "fit is not identifiable (see the result column). See docs/cli.md.");
+  AddInputFile(*sub, args->input, "input", "input CSV: a point log or a pmbc run CSV");
   sub->add_option("--out", args->out_path, "estimates CSV (written whole or not at all)")
       ->required()
       ->type_name("FILE");
-  sub->add_option("--curve", args->curve_path, "fitted titration curve CSV")->type_name("FILE");
-  sub->add_option("--from", args->from, "window start, time_s >= FROM [s]")->type_name("S");
-  sub->add_option("--to", args->to, "window end, time_s <= TO [s]")->type_name("S");
+  sub->add_option("--curve", args->curve_path, "fitted titration curve CSV")
+      ->type_name("FILE")
+      ->default_str("(none)");
+  sub->add_option("--from", args->from, "window start, time_s >= FROM [s]")
+      ->type_name("NUMBER")
+      ->default_str("(first row)");
+  sub->add_option("--to", args->to, "window end, time_s <= TO [s]")
+      ->type_name("NUMBER")
+      ->default_str("(last row)");
   sub->add_flag("--by-time",
                 args->by_time,
                 "one fit per instant (rows with the same time_s; each row of a run CSV)");
@@ -270,45 +287,52 @@ void AddEstimateCommand(CLI::App& app, CommandAction& action) {
   sub->add_flag("--allow-extrapolation",
                 args->allow_extrapolation,
                 "point log: accept temperatures outside 273-333 K [W89 App. A]");
-  sub->add_option("--estimator", args->estimator, "ceres (default) or thesis (AdaptPar; run CSV)")
+  sub->add_option("--estimator", args->estimator, "ceres or thesis (AdaptPar; run CSV)")
+      ->type_name("NAME")
       ->check(CLI::IsMember(control::kEstimatorNames.Names()))
       ->capture_default_str();
-  CLI::Option* residual =
-      sub->add_option("--residual", args->residual, "ceres: ph (default) or inverted")
-          ->check(CLI::IsMember(estimation::kResidualNames.Names()))
-          ->capture_default_str();
+  CLI::Option* residual = sub->add_option("--residual", args->residual, "ceres: ph or inverted")
+                              ->type_name("NAME")
+                              ->check(CLI::IsMember(estimation::kResidualNames.Names()))
+                              ->capture_default_str();
   sub->add_option("--weights", args->weights, "weights of in,mid,out (a,b,c)")
       ->capture_default_str()
       ->type_name("A,B,C");
-  sub->add_option(
-         "--ph-sd",
-         args->ph_sd,
-         "sd of the readings [pH] (filtered: " + io::FormatDouble(estimation::kFilteredPhSd) + ")")
+  sub->add_option("--ph-sd", args->ph_sd, "sd of the readings [pH] (the filtered readings')")
+      ->type_name("NUMBER")
       ->capture_default_str();
   CLI::Option* covariance =
-      sub->add_option(
-             "--covariance",
-             args->covariance,
-             "raw or residual-variance (default: raw for ph, residual-variance for inverted)")
+      sub->add_option("--covariance", args->covariance, "raw or residual-variance")
+          ->type_name("NAME")
+          ->default_str("(raw for ph, residual-variance for inverted)")
           ->check(CLI::IsMember(estimation::kCovarianceScalingNames.Names()));
   CLI::Option* start =
       sub->add_option("--start",
                       args->start,
-                      "closed-form (default) or previous (run CSV: the controller's model before)")
+                      "closed-form or previous (run CSV: the controller's model before; for a PI "
+                      "run, the listing's initial model)")
+          ->type_name("NAME")
           ->check(CLI::IsMember(estimation::kStartNames.Names()))
           ->capture_default_str();
   sub->add_option("--base-concentration",
                   args->base_concentration,
                   "titrant bc [mol/L]: dilution 1 - e/bc and the curve")
+      ->type_name("NUMBER")
       ->capture_default_str();
   sub->add_option("--dilution",
                   args->dilution,
                   "point log without a dilution column: from-base (1 - e/bc) or none (1)")
+      ->type_name("NAME")
       ->check(CLI::IsMember(kDilutionNames.Names()))
       ->capture_default_str();
   sub->add_option("--curve-points", args->curve_points, "points of the curve, 2-100000")
+      ->type_name("INTEGER")
       ->capture_default_str();
+  AddProgressOption(*sub, args->progress, ProgressMode::kNone);
   sub->callback([&action, args, residual, covariance, start] {
+    FinishInputFile(args->input);
+    args->in_path = args->input.path;
+    args->in_name = args->input.name;
     args->ceres_only_given = residual->count() > 0 || covariance->count() > 0 || start->count() > 0;
     action = [args] { return RunEstimate(*args); };
   });

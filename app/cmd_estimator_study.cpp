@@ -29,6 +29,7 @@
 #include "io/interrupt.hpp"
 #include "io/output_files.hpp"
 #include "io/paths.hpp"
+#include "progress.hpp"
 #include "scenario/estimator_study_csv.hpp"
 #include "scenario/run_csv.hpp"
 
@@ -49,6 +50,7 @@ constexpr estimation::OperatingPoint kDefaultOperatingPoint{};
 
 struct StudyArgs {
   std::string mode = "monte-carlo";
+  std::string progress = "auto";
   std::string out_path;
   std::string summary_path;
   // the wastewater and operating point
@@ -63,7 +65,10 @@ struct StudyArgs {
   std::string base_concentration = io::FormatDouble(kDefaultOperatingPoint.base_concentration);
   std::string setpoint = io::FormatDouble(estimation::StudyFitOptions{}.setpoint_ph);
   std::string forms = "thesis,inverted,ph";
-  std::string weight_sets = "0.333333/0.333333/0.333333,0.25/0.25/0.5,0.1/0.4/0.5";
+  //! One weight set a,b,c per value (--weight-sets repeated); a value in the old form
+  //! a/b/c,a/b/c,... holds several.
+  std::vector<std::string> weight_sets = {
+      "0.333333,0.333333,0.333333", "0.25,0.25,0.5", "0.1,0.4,0.5"};
   // monte-carlo
   std::string replicates = "2000", seed = "1", noise = "rhinehart", readings = "filtered";
   std::string meter_sd = io::FormatDouble(model::kPhMeterSd), fit_sd;
@@ -137,16 +142,23 @@ std::vector<StudyConfig> ParseConfigs(const StudyArgs& a) {
     start = comma + 1;
   }
   std::vector<std::array<double, 3>> sets;
-  start = 0;
-  for (;;) {
-    const std::size_t comma = a.weight_sets.find(',', start);
-    sets.push_back(ParseWeightSet(
-        "--weight-sets",
-        std::string_view(a.weight_sets)
-            .substr(start, comma == std::string::npos ? std::string::npos : comma - start),
-        '/'));
-    if (comma == std::string::npos) break;
-    start = comma + 1;
+  for (const std::string& value : a.weight_sets) {
+    if (value.find('/') == std::string::npos) {
+      sets.push_back(ParseWeightSet("--weight-sets", value, ','));  // one set a,b,c
+      continue;
+    }
+    // The old form, still accepted: several sets a/b/c,a/b/c in one value.
+    start = 0;
+    for (;;) {
+      const std::size_t comma = value.find(',', start);
+      sets.push_back(
+          ParseWeightSet("--weight-sets",
+                         std::string_view(value).substr(
+                             start, comma == std::string::npos ? std::string::npos : comma - start),
+                         '/'));
+      if (comma == std::string::npos) break;
+      start = comma + 1;
+    }
   }
   std::vector<StudyConfig> c;
   for (auto f : forms) {
@@ -249,17 +261,24 @@ int RunMonteCarloMode(const StudyArgs& a) {
   o.fit.base_concentration = o.operating_point.base_concentration;
   o.fit.delta_method = !a.no_delta;
   if (auto e = estimation::Validate(o)) throw io::InputError(*e);
+  const ProgressMode progress_mode = ParseProgressMode(a.progress);
 
   io::OutputFiles outputs;
   std::ostream& out = outputs.Open({"--out", a.out_path});
   std::ostream* fits = a.fits_out.empty() ? nullptr : &outputs.Open({"--fits-out", a.fits_out});
   if (fits) *fits << scenario::ReplicateFitsCsvHeader();
+  // The replicates done, on standard error only (the outputs do not depend on it).
+  Progress progress(
+      o.replicates, progress_mode, QuietOffTerminal("pmbc estimator-study", "replicates"));
   // Every replicate's fit streamed to --fits-out; a signal stops the study at the next fit.
+  // The fits come replicate by replicate, every config of a replicate in turn.
   const auto observer = [&](const estimation::ReplicateFit& r) {
     io::ThrowIfInterrupted();
     if (fits) *fits << scenario::ReplicateFitCsvLine(r, o.configs[r.config]);
+    if (r.config + 1 == o.configs.size()) progress.Update(r.replicate + 1);
   };
   const estimation::MonteCarloResult r = estimation::RunMonteCarlo(o, observer);
+  progress.Finish();
 
   // The statistics CSV: one row per config and quantity, and the joint coverage.
   scenario::WriteMonteCarloCsv(out, r);
@@ -409,59 +428,83 @@ void AddEstimatorStudyCommand(CLI::App& app, CommandAction& action) {
               io::FormatDouble(kDefaultOperatingPoint.split) + ", bc " +
               io::FormatDouble(kDefaultOperatingPoint.base_concentration) +
               "). A CSV (--out) and a Markdown summary "
-              "on standard output.\nExit codes: 0 ok, 1 numerical failure, 2 usage or input error. "
-              "See docs/cli.md and docs/estimation.md.");
+              "on standard output. See docs/cli.md and docs/estimation.md.");
   sub->add_option("--mode", args->mode, "monte-carlo, identifiability or replay")
+      ->type_name("NAME")
       ->check(CLI::IsMember(kStudyModeNames.Names()))
       ->capture_default_str();
   sub->add_option("--out", args->out_path, "output CSV (written whole or not at all)")
       ->required()
       ->type_name("FILE");
   sub->add_option("--summary", args->summary_path, "also write the Markdown summary to FILE")
-      ->type_name("FILE");
-  const auto opt = [&](const char* name, std::string& v, const char* help) {
-    return sub->add_option(name, v, help)->capture_default_str();
+      ->type_name("FILE")
+      ->default_str("(none)");
+  // A flag with a value: its type, and the default it captures.
+  const auto opt = [&](const char* name, const char* type, std::string& v, const char* help) {
+    return sub->add_option(name, v, help)->type_name(type)->capture_default_str();
   };
-  flags->not_replay = {opt("--weak-acid", args->weak_acid, "true weak acid HW [mol/L]"),
-                       opt("--strong-acid", args->strong_acid, "true strong acid HS [mol/L]"),
-                       opt("--salt", args->salt, "true common-ion salt [mol/L]"),
-                       opt("--dg", args->dg, "true weak acid's dG [cal/mol]"),
-                       opt("--temperature", args->temperature, "influent temperature [K]"),
-                       opt("--wastewater-flow", args->wastewater_flow, "AF [L/min]")};
+  flags->not_replay = {
+      opt("--weak-acid", "NUMBER", args->weak_acid, "true weak acid HW [mol/L]"),
+      opt("--strong-acid", "NUMBER", args->strong_acid, "true strong acid HS [mol/L]"),
+      opt("--salt", "NUMBER", args->salt, "true common-ion salt [mol/L]"),
+      opt("--dg", "NUMBER", args->dg, "true weak acid's dG [cal/mol]"),
+      opt("--temperature", "NUMBER", args->temperature, "influent temperature [K]"),
+      opt("--wastewater-flow", "NUMBER", args->wastewater_flow, "AF [L/min]")};
   flags->monte_carlo = {
-      opt("--base-flow", args->base_flow, "monte-carlo: BF [L/min]"),
-      opt("--split", args->split, "monte-carlo: split BF1/BF [-]"),
-      opt("--replicates", args->replicates, "monte-carlo: replicates"),
-      opt("--seed", args->seed, "monte-carlo: seed of PCG64 (stream = replicate)"),
-      opt("--noise", args->noise, "monte-carlo: rhinehart (the thesis's formula) or box-muller"),
-      opt("--readings", args->readings, "monte-carlo: filtered (0.6/0.4, the controller's) or raw"),
-      opt("--meter-sd", args->meter_sd, "monte-carlo: pH-meter noise sd [pH]"),
-      sub->add_option("--fit-sd",
-                      args->fit_sd,
-                      "monte-carlo: the pH residual's sd [pH] (default: the readings' sd)"),
+      opt("--base-flow", "NUMBER", args->base_flow, "monte-carlo: BF [L/min]"),
+      opt("--split", "NUMBER", args->split, "monte-carlo: split BF1/BF [-]"),
+      opt("--replicates", "INTEGER", args->replicates, "monte-carlo: replicates"),
+      opt("--seed", "INTEGER", args->seed, "monte-carlo: seed of PCG64 (stream = replicate)"),
+      opt("--noise",
+          "NAME",
+          args->noise,
+          "monte-carlo: rhinehart (the thesis's formula) or box-muller"),
+      opt("--readings",
+          "NAME",
+          args->readings,
+          "monte-carlo: filtered (0.6/0.4, the controller's) or raw"),
+      opt("--meter-sd", "NUMBER", args->meter_sd, "monte-carlo: pH-meter noise sd [pH]"),
+      sub->add_option("--fit-sd", args->fit_sd, "monte-carlo: the pH residual's sd [pH]")
+          ->type_name("NUMBER")
+          ->default_str("(the readings' sd)"),
       sub->add_option("--fits-out", args->fits_out, "monte-carlo: CSV of every replicate's fit")
-          ->type_name("FILE"),
-      sub->add_flag("--no-delta", args->no_delta, "monte-carlo: skip the delta-method covariance")};
+          ->type_name("FILE")
+          ->default_str("(none)"),
+      sub->add_flag("--no-delta", args->no_delta, "monte-carlo: skip the delta-method covariance"),
+      AddProgressOption(*sub, args->progress, ProgressMode::kNone)};
   flags->identifiability = {
       opt("--mid-ph",
+          "LIST",
           args->mid_ph,
           "identifiability: midpoint pH positions FIRST:LAST:STEP or a,b,c"),
-      opt("--out-ph", args->out_ph, "identifiability: effluent pH positions")};
+      opt("--out-ph", "LIST", args->out_ph, "identifiability: effluent pH positions")};
   flags->replay = {
-      sub->add_option("--run", args->run_path, "replay: a pmbc run --out CSV")->type_name("FILE"),
-      sub->add_option("--from", args->from, "replay: first time [s]"),
-      sub->add_option("--to", args->to, "replay: last time [s]"),
+      sub->add_option("--run", args->run_path, "replay: a pmbc run --out CSV (required)")
+          ->type_name("FILE")
+          ->default_str("(none)"),
+      sub->add_option("--from", args->from, "replay: first time [s]")
+          ->type_name("NUMBER")
+          ->default_str("(first pass)"),
+      sub->add_option("--to", args->to, "replay: last time [s]")
+          ->type_name("NUMBER")
+          ->default_str("(last pass)"),
       sub->add_option("--out-of-step",
                       args->out_of_step,
-                      "replay: max |pH_filt - pH_true| beyond which a pass is out of step [pH] "
-                      "(3 sd)")};
-  opt("--base-concentration", args->base_concentration, "titrant bc [mol/L]");
-  opt("--setpoint", args->setpoint, "SSINV's target for BF_sp [pH]");
-  flags->not_identifiability = {
-      opt("--forms", args->forms, "monte-carlo, replay: estimator forms thesis,inverted,ph")};
-  opt("--weight-sets", args->weight_sets, "weight sets a/b/c,a/b/c,...");
+                      "replay: max |pH_filt - pH_true| beyond which a pass is out of step [pH]")
+          ->type_name("NUMBER")
+          ->default_str("(3 --ph-sd)")};
+  opt("--base-concentration", "NUMBER", args->base_concentration, "titrant bc [mol/L]");
+  opt("--setpoint", "NUMBER", args->setpoint, "SSINV's target for BF_sp [pH]");
+  flags->not_identifiability = {opt(
+      "--forms", "LIST", args->forms, "monte-carlo, replay: estimator forms thesis,inverted,ph")};
+  sub->add_option("--weight-sets",
+                  args->weight_sets,
+                  "weight sets of in,mid,out, one A,B,C per value: repeat the flag "
+                  "(or give several, space-separated); the old form a/b/c,a/b/c,... too")
+      ->type_name("A,B,C")
+      ->default_str("0.333333,0.333333,0.333333 0.25,0.25,0.5 0.1,0.4,0.5");
   flags->not_monte_carlo = {
-      opt("--ph-sd", args->ph_sd, "identifiability, replay: readings' sd [pH]")};
+      opt("--ph-sd", "NUMBER", args->ph_sd, "identifiability, replay: readings' sd [pH]")};
   sub->callback(
       [&action, args, flags] { action = [args, flags] { return RunStudy(*args, *flags); }; });
 }

@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "cli.hpp"
 #include "cli_error.hpp"
 #include "commands.hpp"
 #include "io/atomic_file.hpp"
@@ -26,7 +27,9 @@ namespace pmbc::app {
 namespace {
 
 struct ReplayConfig {
+  InputFile input;  //!< the argument or --in
   std::string inputs_path;
+  std::string inputs_name = "inputs";  //!< how messages name it: "inputs" or "--in"
   std::string engine = "thesis";
   int substeps = 1;
   std::string out_path;
@@ -92,25 +95,32 @@ void AddReplayCommand(CLI::App& app, CommandAction& action) {
       "Replay recorded mixer inputs (pmbc run --record-inputs) through a plant engine, open\n"
       "loop (no instruments, no controller), and write the pH and the mixer states of every\n"
       "pass. The plant's parameters come from the file's plant columns (docs/cli.md).");
-  sub->add_option("inputs", cfg->inputs_path, "inputs CSV written by pmbc run --record-inputs")
-      ->required();
+  AddInputFile(*sub, cfg->input, "inputs", "inputs CSV written by pmbc run --record-inputs");
   sub->add_option("--engine", cfg->engine, "plant engine: thesis, exact or ida")
+      ->type_name("NAME")
       ->capture_default_str();
   sub->add_option("--substeps",
                   cfg->substeps,
                   "thesis engine only: explicit Euler substeps per 0.2 s sample (dt / n)")
+      ->type_name("INTEGER")
       ->capture_default_str();
   sub->add_option("--out", cfg->out_path, "states CSV, one row per pass (columns: docs/cli.md)")
+      ->type_name("FILE")
       ->required();
   sub->add_option("--summary",
                   cfg->summary_path,
-                  "JSON summary: status, engine counters, the ida settings (docs/cli.md)");
+                  "JSON summary: status, engine counters, the ida settings (docs/cli.md)")
+      ->type_name("FILE")
+      ->default_str("(none)");
   sub->add_flag("--timing",
                 cfg->timing,
                 "add the replay's wall-clock time to the summary (not reproducible)");
   AddFlagOptions(*sub, ThesisFlags(), cfg->thesis);
   AddFlagOptions(*sub, IdaFlags(), cfg->ida);
   sub->callback([cfg, &action] {
+    FinishInputFile(cfg->input);
+    cfg->inputs_path = cfg->input.path;
+    cfg->inputs_name = cfg->input.name;
     action = [cfg] {
       io::InstallInterruptHandlers();  // checked at every pass
       model::EngineKind kind{};
@@ -136,7 +146,7 @@ void AddReplayCommand(CLI::App& app, CommandAction& action) {
       // it and from each other.
       const io::NamedPath out_path{"--out", cfg->out_path};
       const io::NamedPath summary_path{"--summary", cfg->summary_path};
-      io::CheckPaths({{"inputs", cfg->inputs_path}}, {out_path, summary_path});
+      io::CheckPaths({{cfg->inputs_name, cfg->inputs_path}}, {out_path, summary_path});
       // The inputs, every row checked before the work, then read again row by row as the
       // replay goes (memory independent of the file's length).
       std::ifstream in = OpenInputs(cfg->inputs_path);

@@ -7,6 +7,7 @@
 
 #include "batch/report.hpp"
 #include "batch/results_db.hpp"
+#include "cli.hpp"
 #include "cli_error.hpp"
 #include "commands.hpp"
 #include "io/output_files.hpp"
@@ -17,7 +18,9 @@ namespace pmbc::app {
 namespace {
 
 struct ReportConfig {
+  InputFile db_input;  //!< the argument or --in
   std::string db;
+  std::string db_name = "db";  //!< how messages name it: "db" or "--in"
   std::string by;
   bool by_given = false;
   std::string measures;
@@ -45,10 +48,11 @@ int RunReport(const ReportConfig& cfg) {
   // The db opened first (read only; its own message says how to make one), then every path
   // checked before any output: --out must not be the db.
   std::error_code exists_ec;
-  if (std::filesystem::exists(cfg.db, exists_ec)) io::CheckInputFile({"db", cfg.db});  // no FIFO
+  if (std::filesystem::exists(cfg.db, exists_ec))
+    io::CheckInputFile({cfg.db_name, cfg.db});  // no FIFO
   const std::unique_ptr<batch::ResultsDb> db = batch::ResultsDb::OpenExisting(cfg.db);
   const bool to_stdout = cfg.out.empty() || cfg.out == "-";
-  io::CheckPaths({{"db", cfg.db}}, {{"--out", to_stdout ? std::string() : cfg.out}});
+  io::CheckPaths({{cfg.db_name, cfg.db}}, {{"--out", to_stdout ? std::string() : cfg.out}});
   const auto study = db->ReadStudy();
   if (!study)
     throw io::InputError(cfg.db + ": holds no study yet; run pmbc batch STUDY.toml --db " + cfg.db);
@@ -91,21 +95,27 @@ void AddReportCommand(CLI::App& app, CommandAction& action) {
                                  "the mean, sd and 95 % t interval\n"
                                  "over seeds of each measure, paired differences against a "
                                  "baseline; Markdown or CSV. docs/batch.md");
-  sub->add_option("db", cfg->db, "the results db (SQLite) of pmbc batch")->required();
-  auto* by = sub->add_option(
-      "--by",
-      cfg->by,
-      "comma-separated axes to group by (default: every axis of the study; none: one group)");
-  sub->add_option("--measures",
-                  cfg->measures,
-                  "comma-separated measures (default: the study's; all: every one)");
+  AddInputFile(*sub, cfg->db_input, "db", "the results db (SQLite) of pmbc batch");
+  auto* by = sub->add_option("--by", cfg->by, "comma-separated axes to group by (none: one group)")
+                 ->type_name("LIST")
+                 ->default_str("(every axis of the study)");
+  sub->add_option("--measures", cfg->measures, "comma-separated measures (all: every one)")
+      ->type_name("LIST")
+      ->default_str("(the study's)");
   sub->add_option("--baseline",
                   cfg->baseline,
-                  "AXIS=VALUE: paired differences against that setting (same seed and other axes)");
+                  "paired differences against that setting (same seed and other axes)")
+      ->type_name("AXIS=VALUE")
+      ->default_str("(none)");
   sub->add_flag("--csv", cfg->csv, "CSV instead of Markdown");
   sub->add_flag("--per-case", cfg->per_case, "one row per case (case id, axes, seed, measures)");
-  sub->add_option("--out", cfg->out, "write to this file (atomically) instead of standard output");
+  sub->add_option("--out", cfg->out, "write to this file (atomically) instead of standard output")
+      ->type_name("FILE")
+      ->default_str("(stdout)");
   sub->callback([cfg, by, &action] {
+    FinishInputFile(cfg->db_input);
+    cfg->db = cfg->db_input.path;
+    cfg->db_name = cfg->db_input.name;
     cfg->by_given = by->count() > 0;
     action = [cfg] { return RunReport(*cfg); };
   });

@@ -23,7 +23,7 @@ struct ReproduceConfig {
   reproduction::ReproduceOptions options;
   std::string engines = "thesis,exact";
   std::string thesis_seeds;
-  std::string progress = "none";
+  std::string progress = "auto";
   std::string out;
 };
 
@@ -55,7 +55,9 @@ int RunReproduce(ReproduceConfig cfg) {
   }
   const ProgressMode progress = ParseProgressMode(cfg.progress);
   if (progress != ProgressMode::kNone) {
-    o.progress = [progress](int total) { return ProgressCallbackFor(total, progress); };
+    o.progress = [progress](int total) {
+      return ProgressCallbackFor(total, progress, QuietOffTerminal("pmbc reproduce", "cases"));
+    };
   }
   // The command as the page states it: the options that differ from the defaults.
   const reproduction::ReproduceOptions defaults;
@@ -121,29 +123,41 @@ void AddReproduceCommand(CLI::App& app, CommandAction& action) {
                                  "engines) and write the thesis's numbers beside pmbc's, with 95 % "
                                  "intervals and verdicts (Markdown).\n"
                                  "docs/reproduction.md");
-  sub->add_option("--out", cfg->out, "write the page here (atomically) instead of standard output");
+  sub->add_option("--out", cfg->out, "write the page here (atomically) instead of standard output")
+      ->type_name("FILE")
+      ->default_str("(stdout)");
   sub->add_option("--studies", cfg->options.studies_dir, "folder of the shipped studies")
+      ->type_name("DIR")
       ->capture_default_str();
-  sub->add_option("--seeds", cfg->options.seeds, "PCG64 seeds per study")->capture_default_str();
+  sub->add_option("--seeds", cfg->options.seeds, "PCG64 seeds per study")
+      ->type_name("INTEGER")
+      ->capture_default_str();
   sub->add_option("--master", cfg->options.master, "SplitMix64 master of the PCG64 seeds")
+      ->type_name("INTEGER")
       ->capture_default_str();
   sub->add_option("--engines",
                   cfg->engines,
                   "engines of the PCG64 part, comma-separated (thesis, exact, ...)")
+      ->type_name("LIST")
       ->capture_default_str();
   sub->add_option(
-      "--thesis-seeds",
-      cfg->thesis_seeds,
-      "QuickBASIC seeds instead of the studies' own (747,137,274,3117), comma-separated");
-  sub->add_option("--jobs,-j", cfg->options.jobs, "threads running cases")->capture_default_str();
+         "--thesis-seeds",
+         cfg->thesis_seeds,
+         "QuickBASIC seeds instead of the studies' own (747,137,274,3117), comma-separated")
+      ->type_name("LIST")
+      ->default_str("(the studies' own)");
+  sub->add_option("--jobs,-j", cfg->options.jobs, "threads running cases")
+      ->type_name("INTEGER")
+      ->capture_default_str();
   sub->add_option("--db-dir",
                   cfg->options.db_dir,
-                  "keep the results dbs in this folder (and resume from them); default: in memory");
+                  "keep the results dbs in this folder (and resume from them)")
+      ->type_name("DIR")
+      ->default_str("(memory)");
   sub->add_flag("--allow-mixed-revisions",
                 cfg->options.allow_mixed_revisions,
                 "resume --db-dir dbs holding results of another code revision");
-  sub->add_option("--progress", cfg->progress, "auto, bar, lines or none (standard error)")
-      ->capture_default_str();
+  AddProgressOption(*sub, cfg->progress, ProgressMode::kNone);
   sub->callback([cfg, &action] { action = [cfg] { return RunReproduce(*cfg); }; });
 }
 

@@ -32,11 +32,20 @@ void AddRunCommand(CLI::App& app, CommandAction& action) {
       "Run one closed loop (plant, instruments, PMBC controller) and write the CSV of every\n"
       "0.2 s pass and a JSON summary. Defaults: the base-case controller of section 6.1.");
   AddRunConfigOptions(*sub, *cfg);
-  sub->add_option("--out", cfg->csv_path, "CSV of every pass (columns: docs/cli.md)");
-  sub->add_option("--summary", cfg->summary_path, "JSON summary of the run");
+  sub->footer(
+      "Defaults: the key's value in the built-in step scenario; --scenario's own values apply "
+      "where it sets the key (pmbc scenario-keys, docs/scenarios.md).");
+  sub->add_option("--out", cfg->csv_path, "CSV of every pass (columns: docs/cli.md)")
+      ->type_name("FILE")
+      ->default_str("(none)");
+  sub->add_option("--summary", cfg->summary_path, "JSON summary of the run")
+      ->type_name("FILE")
+      ->default_str("(none)");
   sub->add_option("--record-inputs",
                   cfg->inputs_path,
-                  "CSV of the mixers' inputs of every pass, for pmbc replay (docs/cli.md)");
+                  "CSV of the mixers' inputs of every pass, for pmbc replay (docs/cli.md)")
+      ->type_name("FILE")
+      ->default_str("(none)");
   sub->add_flag(
       "--timing", cfg->timing, "add the wall-clock time to the summary (not reproducible)");
   sub->callback([cfg, &action] {

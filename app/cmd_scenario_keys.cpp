@@ -15,7 +15,9 @@ void AddScenarioKeysCommand(CLI::App& app, CommandAction& action) {
       "scenario-keys",
       "Print every key a scenario file (scenarios/*.toml) takes, with its type, default, unit,\n"
       "allowed range and source, as the Markdown tables of docs/scenarios.md.");
-  sub->add_option("--out", *out, "write to FILE instead of standard output");
+  sub->add_option("--out", *out, "write to FILE instead of standard output")
+      ->type_name("FILE")
+      ->default_str("(stdout)");
   sub->callback([out, &action] {
     action = [out] {
       io::CheckPaths({}, {{"--out", *out}});

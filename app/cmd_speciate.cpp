@@ -16,6 +16,7 @@
 #include <utility>
 #include <vector>
 
+#include "cli.hpp"
 #include "cli_error.hpp"
 #include "commands.hpp"
 #include "common/name_table.hpp"
@@ -48,7 +49,9 @@ SpeciationSolver ParseSpeciationSolver(const std::string& name) {
 }
 
 struct SpeciateArgs {
+  InputFile input;  //!< the argument or --in
   std::string in_path;
+  std::string in_name = "--in";  //!< how messages name it: "--in" or "input"
   std::string out_path;
   std::string solver_name = "robust";  // parsed by ParseSpeciationSolver
   bool allow_extrapolation = false;
@@ -224,7 +227,7 @@ std::vector<SpeciationRow> Solve(const std::string& file,
 
 int RunSpeciate(const SpeciateArgs& args) {
   const SpeciationSolver solver = ParseSpeciationSolver(args.solver_name);
-  io::CheckPaths({{"--in", args.in_path}}, {{"--out", args.out_path}});
+  io::CheckPaths({{args.in_name, args.in_path}}, {{"--out", args.out_path}});
   const io::CsvTable table = io::ReadCsvFile(args.in_path);
   const std::vector<SpeciationCase> cases = ReadCases(table, args.allow_extrapolation);
   const std::vector<SpeciationRow> results = Solve(table.file, cases, solver);
@@ -257,12 +260,9 @@ void AddSpeciateCommand(CLI::App& app, CommandAction& action) {
       "Input columns (header row, any order): weak_acid, strong_acid, salt, base [mol/L], "
       "dg [cal/mol], temperature [K]; other columns are copied through.\n"
       "Output: the input columns as read, then ph, x [mol/L], delta [mol/L], iterations, "
-      "restarts.\n"
-      "Exit codes: 0 ok, 1 a row did not converge, 2 usage or input error (no file written).\n"
-      "See docs/cli.md.");
-  sub->add_option("--in", args->in_path, "Input CSV file of compositions")
-      ->required()
-      ->type_name("FILE");
+      "restarts. A row that does not converge fails the command (exit code 1). See "
+      "docs/cli.md.");
+  AddInputFile(*sub, args->input, "input", "Input CSV file of compositions");
   sub->add_option("--out", args->out_path, "Output CSV file (written whole or not at all)")
       ->required()
       ->type_name("FILE");
@@ -272,13 +272,18 @@ void AddSpeciateCommand(CLI::App& app, CommandAction& action) {
                   "2x2 Newton on (x, delta), each row warm-started from the previous row's "
                   "(x, delta), the first from (1e-5, 0)")
       ->check(CLI::IsMember(kSpeciationSolverNames.Names()))
-      ->type_name("SOLVER")
+      ->type_name("NAME")
       ->capture_default_str();
   sub->add_flag("--allow-extrapolation",
                 args->allow_extrapolation,
                 "Accept temperatures outside 273-333 K, the range Kw(T) was fitted on "
                 "[W89 App. A]");
-  sub->callback([&action, args] { action = [args] { return RunSpeciate(*args); }; });
+  sub->callback([&action, args] {
+    FinishInputFile(args->input);
+    args->in_path = args->input.path;
+    args->in_name = args->input.name;
+    action = [args] { return RunSpeciate(*args); };
+  });
 }
 
 }  // namespace pmbc::app

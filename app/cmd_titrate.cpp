@@ -192,38 +192,37 @@ void AddTitrateCommand(CLI::App& app, CommandAction& action) {
       "Defaults: the thesis's base wastewater (SPEC 1.5). CSV columns: base_mol_per_l "
       "[mol/L], ph, gain [pH per mol/L] [W89 Fig. 2.3].\n"
       "With --out FILE, a summary goes to standard output; without it, the CSV alone goes "
-      "to standard output and a one-line summary to standard error.\n"
-      "Exit codes: 0 ok, 1 numerical failure, 2 usage or input error (no file written).\n"
-      "See docs/cli.md.");
+      "to standard output and a one-line summary to standard error. See docs/cli.md.");
   sub->add_option("--weak-acid", args->weak_acid, "Weak acid HW, beta [mol/L]")
       ->capture_default_str()
-      ->type_name("MOL_PER_L");
+      ->type_name("NUMBER");
   sub->add_option("--strong-acid", args->strong_acid, "Strong acid HS, alpha [mol/L]")
       ->capture_default_str()
-      ->type_name("MOL_PER_L");
+      ->type_name("NUMBER");
   sub->add_option("--salt", args->salt, "Common-ion salt MW, gamma [mol/L]")
       ->capture_default_str()
-      ->type_name("MOL_PER_L");
+      ->type_name("NUMBER");
   sub->add_option("--dg", args->dg, "Weak-acid Gibbs energy of dissociation dG [cal/mol]")
       ->capture_default_str()
-      ->type_name("CAL_PER_MOL");
+      ->type_name("NUMBER");
   sub->add_option("--temperature", args->temperature, "Temperature T [K], 273-333 K")
       ->capture_default_str()
-      ->type_name("K");
+      ->type_name("NUMBER");
   sub->add_option("--base-min", args->base_min, "First base concentration eps [mol/L]")
       ->capture_default_str()
-      ->type_name("MOL_PER_L");
+      ->type_name("NUMBER");
   sub->add_option("--base-max", args->base_max, "Last base concentration eps [mol/L]")
       ->capture_default_str()
-      ->type_name("MOL_PER_L");
+      ->type_name("NUMBER");
   sub->add_option("--points", args->points, "Number of points, evenly spaced in base, 2 to 1000000")
       ->capture_default_str()
-      ->type_name("N");
+      ->type_name("INTEGER");
   sub->add_option("--out",
                   args->out_path,
-                  "Output CSV file (written whole or not at all); default or '-': standard "
+                  "Output CSV file (written whole or not at all); (stdout) or '-': standard "
                   "output, with the summary on standard error")
-      ->type_name("FILE");
+      ->type_name("FILE")
+      ->default_str("(stdout)");
   sub->add_flag("--allow-extrapolation",
                 args->allow_extrapolation,
                 "Accept temperatures outside 273-333 K, the range Kw(T) was fitted on "

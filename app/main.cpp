@@ -1,7 +1,9 @@
 // pmbc: process-model-based control of wastewater pH (Williams 1989), the command line.
 #include <CLI/CLI.hpp>
 #include <iostream>
+#include <string>
 
+#include "cli.hpp"
 #include "cli_error.hpp"
 #include "commands.hpp"
 #include "io/interrupt.hpp"
@@ -10,25 +12,20 @@
 
 int main(int argc, char** argv) {
   using namespace pmbc::app;
-  CLI::App app{
-      "pmbc " PMBC_VERSION
-      ": process-model-based control of wastewater pH, after G. L. Williams (1989).\n"
-      "Exit codes: 0 ok, 1 a run failed numerically, 2 usage or input error, 3 batch --compare\n"
-      "found a moved number (docs/errors.md)."};
+  CLI::App app{"pmbc " PMBC_VERSION
+               ": process-model-based control of wastewater pH, after G. L. Williams (1989)."};
   app.require_subcommand(1);
   app.set_version_flag("--version", pmbc::io::VersionText("pmbc"));
   CommandAction action;
-  AddSpeciateCommand(app, action);
-  AddTitrateCommand(app, action);
-  AddRunCommand(app, action);
-  AddScenarioKeysCommand(app, action);
-  AddPlotCommand(app, action);
-  AddReplayCommand(app, action);
-  AddBatchCommand(app, action);
-  AddReportCommand(app, action);
-  AddEstimateCommand(app, action);
-  AddEstimatorStudyCommand(app, action);
-  AddReproduceCommand(app, action);
+  AddCommands(app, action);
+  // After the subcommands, which would inherit it.
+  std::string footer =
+      "Every subcommand has --help. Flags that take a value show TYPE=DEFAULT (a default in\n"
+      "parentheses, e.g. (none), says what happens without the flag), units in [brackets];\n"
+      "the one input file of a command is its argument or --in FILE; a list is comma-separated,\n"
+      "a list of lists repeats the flag (docs/cli.md).\n";
+  footer.append(ExitCodesHelp(/*compare=*/true));
+  app.footer(footer);
   // CLI11's own parse errors (an unknown flag, a missing or extra value, a value its checks
   // refuse) get pmbc's prefix, on one line, and exit code 2. [docs/errors.md]
   app.failure_message(

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <iostream>
 #include <memory>
+#include <utility>
 
 #include "cli_error.hpp"
 
@@ -31,22 +32,42 @@ ProgressMode ParseProgressMode(const std::string& text) {
   throw io::InputError("--progress '" + text + "': choose " + kProgressModeNames.Choices());
 }
 
-Progress::Progress(int total, ProgressMode mode) : total_(total), mode_(mode) {
+ProgressStyle QuietOffTerminal(std::string label, std::string unit) {
+  return {.label = std::move(label), .unit = std::move(unit), .off_terminal = ProgressMode::kNone};
+}
+
+CLI::Option* AddProgressOption(CLI::App& sub, std::string& value, ProgressMode off_terminal) {
+  std::string help = off_terminal == ProgressMode::kLines
+                         ? "auto (a bar when stderr is a terminal, else a line per 10 %), bar, "
+                           "lines or none"
+                         : "auto (a bar when stderr is a terminal, else nothing), bar, lines "
+                           "(one per 10 %) or none";
+  help.append("; count, rate and time left, on standard error");
+  return sub.add_option("--progress", value, help)->type_name("MODE")->capture_default_str();
+}
+
+Progress::Progress(int total, ProgressMode mode, ProgressStyle style)
+    : total_(total), mode_(mode), style_(std::move(style)) {
   if (mode_ == ProgressMode::kAuto)
-    mode_ = ::isatty(STDERR_FILENO) ? ProgressMode::kBar : ProgressMode::kLines;
+    mode_ = ::isatty(STDERR_FILENO) ? ProgressMode::kBar : style_.off_terminal;
   start_ = last_draw_ = std::chrono::steady_clock::now();
 }
 
-std::string Progress::Text(int done, int total, int failed, double elapsed_s) {
+Progress::~Progress() { Finish(); }
+
+std::string Progress::Text(
+    int done, int total, int failed, double elapsed_s, const std::string& unit) {
   char buf[160];
   const double rate = elapsed_s > 0 ? done / elapsed_s : 0.0;
   const double left = rate > 0 ? (total - done) / rate : NAN;
   std::snprintf(buf,
                 sizeof buf,
-                "%d/%d cases  %.3g cases/s  about %s left",
+                "%d/%d %s  %.3g %s/s  about %s left",
                 done,
                 total,
+                unit.c_str(),
                 rate,
+                unit.c_str(),
                 done == total ? "0:00" : Clock(left).c_str());
   std::string s = buf;
   if (failed > 0) s += "  (" + std::to_string(failed) + " failed)";
@@ -64,8 +85,8 @@ void Progress::Update(int done, int failed) {
     const int filled = static_cast<int>(static_cast<long long>(kWidth) * done / total_);
     std::string bar(static_cast<std::size_t>(filled), '#');
     bar += std::string(static_cast<std::size_t>(kWidth - filled), '-');
-    std::cerr << "\rpmbc batch: [" << bar << "] " << Text(done, total_, failed, elapsed) << "\x1b[K"
-              << std::flush;
+    std::cerr << "\r" << style_.label << ": [" << bar << "] "
+              << Text(done, total_, failed, elapsed, style_.unit) << "\x1b[K" << std::flush;
     drawn_ = true;
     return;
   }
@@ -77,7 +98,8 @@ void Progress::Update(int done, int failed) {
     print = true;
   }
   if (print)
-    std::cerr << "pmbc batch: " << Text(done, total_, failed, elapsed) << "\n" << std::flush;
+    std::cerr << style_.label << ": " << Text(done, total_, failed, elapsed, style_.unit) << "\n"
+              << std::flush;
 }
 
 void Progress::Finish() {
@@ -85,8 +107,8 @@ void Progress::Finish() {
   drawn_ = false;
 }
 
-batch::ProgressCallback ProgressCallbackFor(int total, ProgressMode mode) {
-  auto progress = std::make_shared<Progress>(total, mode);
+batch::ProgressCallback ProgressCallbackFor(int total, ProgressMode mode, ProgressStyle style) {
+  auto progress = std::make_shared<Progress>(total, mode, std::move(style));
   return [progress, total](int stored, int failed) {
     progress->Update(stored, failed);
     if (stored == total) progress->Finish();

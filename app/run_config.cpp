@@ -10,6 +10,7 @@
 #include "io/paths.hpp"
 #include "model/influent.hpp"
 #include "model/plant_engine.hpp"
+#include "scenario/key_help.hpp"
 
 namespace pmbc::app {
 
@@ -28,10 +29,7 @@ const std::vector<RunFlag>& RunFlags() {
        "random seed (RANDOMIZE seed for qbasic); thesis: 747 137 274 3117",
        false},
       {"--rng", "run.rng", "random stream: qbasic (the thesis's RND) or pcg64", false},
-      {"--duration",
-       "run.duration_s",
-       "simulated time D [s]: round(D/0.2) - 1 passes (1800)",
-       false},
+      {"--duration", "run.duration_s", "simulated time D [s]: round(D/0.2) - 1 passes", false},
       {"--ramp-reading",
        "influent.ramp_reading",
        "ramp end values: table (weak acid 0.041), text (percentages) or table-ocr",
@@ -40,8 +38,8 @@ const std::vector<RunFlag>& RunFlags() {
        "controller.kind",
        "pmbc (the thesis's GMC supervisor) or pi (baseline)",
        false},
-      {"--setpoint", "controller.setpoint_ph", "effluent pH set point [pH] (7)", false},
-      {"--k2", "controller.k2_base", "K2 intercept [1/s] (0.014; K2 = k2 - 0.002 |e|)", false},
+      {"--setpoint", "controller.setpoint_ph", "effluent pH set point [pH]", false},
+      {"--k2", "controller.k2_base", "K2 intercept [1/s] (K2 = k2 - 0.002 |e|)", false},
       {"--ssinv-denominator",
        "controller.ssinv_denominator",
        "listing (its undefined kw = 0) or correct (Kw 10^p)",
@@ -54,15 +52,9 @@ const std::vector<RunFlag>& RunFlags() {
        "split.mode",
        "fixed (constant from t = 0, no split calculator) or computed (App. G)",
        false},
-      {"--fixed-split",
-       "split.fixed",
-       "fixed split, fraction of the base into mixer 1 (0.6)",
-       false},
-      {"--initial-split", "split.initial", "computed split's starting value (0.75)", false},
-      {"--mid-target",
-       "split.mid_target_ph",
-       "midpoint pH target of the computed split (5.0)",
-       false},
+      {"--fixed-split", "split.fixed", "fixed split, fraction of the base into mixer 1", false},
+      {"--initial-split", "split.initial", "computed split's starting value", false},
+      {"--mid-target", "split.mid_target_ph", "midpoint pH target of the computed split", false},
       {"--split-filter",
        "split.filter",
        "computed split filter: split = f split + (1-f) splitn (code 0.6; text 0.99)",
@@ -90,7 +82,7 @@ const std::vector<RunFlag>& RunFlags() {
       {"--loss", "estimator.loss", "ceres only: trivial (default), huber or cauchy", false},
       {"--loss-scale",
        "estimator.loss_scale",
-       "ceres only: robust loss scale, residual units (1)",
+       "ceres only: robust loss scale, residual units",
        false},
       {"--ph-sd", "estimator.ph_sd", ph_sd_help.c_str(), false},
       {"--ceres-start", "estimator.start", "ceres only: closed-form (default) or previous", false},
@@ -116,7 +108,7 @@ const std::vector<RunFlag>& ThesisFlags() {
        false},
       {"--newton-max-passes",
        "thesis.newton_max_passes",
-       "thesis engine: the Newton's cap; reaching it fails the run (10000; the listing has none)",
+       "thesis engine: the Newton's cap; reaching it fails the run (the listing has none)",
        false},
   };
   return flags;
@@ -124,25 +116,22 @@ const std::vector<RunFlag>& ThesisFlags() {
 
 const std::vector<RunFlag>& IdaFlags() {
   static const std::vector<RunFlag> flags = {
-      {"--rtol", "ida.rtol", "ida engine: relative tolerance (1e-7)", false},
+      {"--rtol", "ida.rtol", "ida engine: relative tolerance", false},
       {"--ida-atol-conc",
        "ida.atol_concentration",
-       "ida engine: absolute tolerance of the concentrations [mol/L] (1e-12)",
+       "ida engine: absolute tolerance of the concentrations [mol/L]",
        false},
       {"--ida-atol-temp",
        "ida.atol_temperature",
-       "ida engine: absolute tolerance of the temperatures [K] (1e-6)",
+       "ida engine: absolute tolerance of the temperatures [K]",
        false},
       {"--ida-atol-ph",
        "ida.atol_ph",
-       "ida engine: absolute tolerance of the pH components (1e-8)",
+       "ida engine: absolute tolerance of the pH components",
        false},
-      {"--ida-max-order", "ida.max_order", "ida engine: maximum BDF order, 1-5 (5)", false},
+      {"--ida-max-order", "ida.max_order", "ida engine: maximum BDF order, 1-5", false},
       {"--ida-max-step", "ida.max_step_s", "ida engine: step cap [s] (inf: the sample)", false},
-      {"--ida-max-steps",
-       "ida.max_steps",
-       "ida engine: steps per sample before failing (20000)",
-       false},
+      {"--ida-max-steps", "ida.max_steps", "ida engine: steps per sample before failing", false},
       {"--ida-ph-error-test",
        "ida.ph_error_test",
        "ida engine: on (default) or off: the pH in IDA's local error test",
@@ -168,14 +157,29 @@ const std::vector<RunFlag>& IdaFlags() {
 }
 
 void AddFlagOptions(CLI::App& sub, const std::vector<RunFlag>& flags, FlagValues& v) {
+  // The help's type, unit and default come from the key registry: the key's value in the
+  // built-in step scenario (what a flag not given leaves, unless --scenario sets it).
+  static const scenario::Scenario defaults = scenario::BuiltinScenario("step");
   for (const RunFlag& f : flags) {
     if (f.is_switch) {
       sub.add_flag(f.flag, v.switches[f.flag], f.help);
     } else {
       const std::string flag = f.flag;
-      sub.add_option(f.flag, v.values[f.flag], f.help)->each([&v, flag](const std::string&) {
-        v.given.insert(flag);
-      });
+      scenario::KeyHelp key = scenario::DescribeKey(defaults, f.key);
+      if (flag == "--ida-ph-error-test") {  // a boolean key given as on or off
+        key.type = "ON|OFF";
+        key.value = key.value == "true" ? "on" : "off";
+      }
+      std::string help = f.help;
+      if (!key.unit.empty() && help.find("[" + key.unit + "]") == std::string::npos) {
+        help.append(" [");
+        help.append(key.unit);
+        help.push_back(']');
+      }
+      sub.add_option(f.flag, v.values[f.flag], help)
+          ->type_name(key.type)
+          ->default_str(key.value)
+          ->each([&v, flag](const std::string&) { v.given.insert(flag); });
     }
   }
 }
@@ -210,6 +214,7 @@ void AddRunConfigOptions(CLI::App& sub, RunConfig& c) {
   sub.add_option("--scenario",
                  c.scenario,
                  "built-in regulatory (6.1), step (6.2), ramp (6.3), or a scenario file FILE.toml")
+      ->type_name("NAME|FILE")
       ->capture_default_str();
   AddFlagOptions(sub, RunFlags(), c.flags);
 }

@@ -4,6 +4,7 @@
 pmbc_add_library(scenario
   estimate_csv.cpp
   estimator_study_csv.cpp
+  key_help.cpp
   measures.cpp
   recorded_inputs.cpp
   run_csv.cpp

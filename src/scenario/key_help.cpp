@@ -27,9 +27,9 @@ std::string ValueText(const nlohmann::ordered_json& j) {
 
 KeyHelp DescribeKey(const Scenario& sc, const std::string& dotted_key) {
   const std::size_t dot = dotted_key.find('.');
-  const detail::Key* key = dot == std::string::npos
-                               ? nullptr
-                               : detail::FindKey(dotted_key.substr(0, dot), dotted_key.substr(dot + 1));
+  const detail::Key* key = dot == std::string::npos ? nullptr
+                                                    : detail::FindKey(dotted_key.substr(0, dot),
+                                                                      dotted_key.substr(dot + 1));
   if (key == nullptr) throw std::invalid_argument("no scenario key '" + dotted_key + "'");
   KeyHelp h;
   switch (key->type) {

@@ -57,8 +57,9 @@ TEST(InputFile, BothFormsOrNeitherIsAUsageError) {
                        "--in 'run.csv'; give it once"));
   const RunResult none = RunPmbc(dir, "estimate --out e.csv");
   EXPECT_EQ(none.exit_code, 2);
-  EXPECT_TRUE(Contains(none.err, "pmbc: error: input is required (as the argument input or "
-                                 "with --in input)"));
+  EXPECT_TRUE(Contains(none.err,
+                       "pmbc: error: input is required (as the argument input or "
+                       "with --in input)"));
   EXPECT_FALSE(std::filesystem::exists(dir / "e.csv"));
   // A bad input given with --in is named so.
   const RunResult missing = RunPmbc(dir, "replay --in nothing.csv --out s.csv");
@@ -124,8 +125,8 @@ TEST(EstimateCli, FitsAPiRunsReadings) {
   const CsvText e = ReadCsvText(dir / "e.csv");
   ASSERT_EQ(e.rows.size(), 1u);
   const auto col = [&e](const std::string& name) {
-    return static_cast<std::size_t>(
-        std::find(e.header.begin(), e.header.end(), name) - e.header.begin());
+    return static_cast<std::size_t>(std::find(e.header.begin(), e.header.end(), name) -
+                                    e.header.begin());
   };
   ASSERT_LT(col("af_mol_per_l"), e.header.size());
   EXPECT_NE(e.rows[0][col("result")], "");

@@ -236,8 +236,9 @@ TEST(Titrate, HelpExitsZeroAndShowsTheDefaults) {
   ScratchDir dir;
   const RunResult r = RunPmbc(dir, "titrate --help");
   EXPECT_EQ(r.exit_code, 0);
-  EXPECT_TRUE(Contains(r.out, "--weak-acid MOL_PER_L=0.05"));
-  EXPECT_TRUE(Contains(r.out, "--points N=201"));
+  EXPECT_TRUE(Contains(r.out, "--weak-acid NUMBER=0.05"));
+  EXPECT_TRUE(Contains(r.out, "Weak acid HW, beta [mol/L]"));
+  EXPECT_TRUE(Contains(r.out, "--points INTEGER=201"));
 }
 
 }  // namespace

@@ -29,11 +29,20 @@ const std::set<std::string> kNotWalked = {"plot"};
 // The options that take a value but show no default, and why: the inputs (each command's
 // one input file, as the argument or --in) and the required outputs.
 const std::set<std::pair<std::string, std::string>> kNoDefault = {
-    {"speciate", "input"},         {"speciate", "--in"},      {"speciate", "--out"},
-    {"replay", "inputs"},          {"replay", "--in"},        {"replay", "--out"},
-    {"batch", "study"},            {"batch", "--in"},         {"report", "db"},
-    {"report", "--in"},            {"estimate", "input"},     {"estimate", "--in"},
-    {"estimate", "--out"},         {"estimator-study", "--out"},
+    {"speciate", "input"},
+    {"speciate", "--in"},
+    {"speciate", "--out"},
+    {"replay", "inputs"},
+    {"replay", "--in"},
+    {"replay", "--out"},
+    {"batch", "study"},
+    {"batch", "--in"},
+    {"report", "db"},
+    {"report", "--in"},
+    {"estimate", "input"},
+    {"estimate", "--in"},
+    {"estimate", "--out"},
+    {"estimator-study", "--out"},
 };
 
 const std::set<std::string> kGenericTypes = {"", "TEXT", "INT", "UINT", "FLOAT"};
