@@ -471,7 +471,10 @@ void AddEstimatorStudyCommand(CLI::App& app, CommandAction& action) {
           ->type_name("FILE")
           ->default_str("(none)"),
       sub->add_flag("--no-delta", args->no_delta, "monte-carlo: skip the delta-method covariance"),
-      AddProgressOption(*sub, args->progress, ProgressMode::kNone)};
+      [&] {
+        CLI::Option* o = AddProgressOption(*sub, args->progress, ProgressMode::kNone);
+        return o->description("monte-carlo: the replicates done; " + o->get_description());
+      }()};
   flags->identifiability = {
       opt("--mid-ph",
           "LIST",
