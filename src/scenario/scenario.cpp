@@ -303,6 +303,16 @@ nlohmann::ordered_json ScenarioSettings(const Scenario& s) {
   return j;
 }
 
+std::vector<std::pair<std::string, std::string>> ScenarioKeyUnits() {
+  std::vector<std::pair<std::string, std::string>> out;
+  for (const Key& k : Keys()) {
+    std::string dotted = k.section;
+    dotted.append(".").append(k.name);
+    out.emplace_back(std::move(dotted), k.unit.empty() ? "-" : k.unit);
+  }
+  return out;
+}
+
 std::string ScenarioKeysMarkdown() {
   const Scenario defaults = BuiltinScenario("step");
   std::ostringstream os;

@@ -7,6 +7,8 @@
 #include <cstdint>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "control/closed_loop.hpp"
 #include "model/random.hpp"
@@ -56,6 +58,10 @@ nlohmann::ordered_json ScenarioSettings(const Scenario& s);
 
 //! Markdown reference of every key: section, key, type, unit, default, range, source.
 std::string ScenarioKeysMarkdown();
+
+//! Every scenario key as "section.key" with its unit as docs/scenarios.md prints it ("-" for
+//! none), in the order of that table (for `pmbc plot`'s axis labels).
+std::vector<std::pair<std::string, std::string>> ScenarioKeyUnits();
 
 //! Applies the ramp reading `reading` ("table", "text", "table-ocr") to a ramp scenario.
 void SetRampReading(Scenario& s, const std::string& reading);
