@@ -1,17 +1,24 @@
 // `pmbc plot`: figures in the thesis's manner, drawn by scripts/pmbc_plot.py with Debian's
-// python3 and matplotlib. This subcommand only finds the interpreter and the script and hands
-// them its arguments; the script checks them (exit 2 on bad input, nothing written).
+// python3 and matplotlib. This subcommand finds the interpreter and the script and hands them
+// its arguments, with the units of the scenario keys, study shortcuts and measures (for the
+// axis labels of --kind box and paired); the script checks the arguments (exit 2 on bad input,
+// a `pmbc: error:` line, nothing written).
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
+#include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
 #include <vector>
 
+#include "batch/study_settings.hpp"
 #include "cli_error.hpp"
 #include "commands.hpp"
+#include "scenario/measures.hpp"
+#include "scenario/scenario.hpp"
 
 namespace pmbc::app {
 namespace {
@@ -28,14 +35,40 @@ std::string Python() {
   return "/usr/bin/python3";
 }
 
+// {"keys": {axis key: unit}, "measures": {measure: unit}}: every scenario key ("section.key")
+// and study shortcut (the unit of the key it sets; "split" that of split.fixed) as
+// docs/scenarios.md and docs/batch.md print them, so the script labels an axis from the
+// registry, never from a copy of it.
+std::string UnitsJson() {
+  nlohmann::ordered_json keys = nlohmann::ordered_json::object();
+  for (const auto& [key, unit] : scenario::ScenarioKeyUnits()) keys[key] = unit;
+  for (const auto& [name, sets] : batch::StudyShortcuts()) {
+    // `sets` is a dotted key, or a sentence naming the keys (split: split.mode and split.fixed):
+    // the unit of the last key it names.
+    std::istringstream words(sets);
+    std::string word, unit;
+    while (words >> word) {
+      while (!word.empty() && (word.back() == ':' || word.back() == ',')) word.pop_back();
+      if (keys.contains(word)) unit = keys[word].get<std::string>();
+    }
+    if (!unit.empty() && !keys.contains(name)) keys[name] = unit;
+  }
+  nlohmann::ordered_json measures = nlohmann::ordered_json::object();
+  for (const scenario::Measure& m : scenario::Measures()) measures[m.name] = m.unit;
+  nlohmann::ordered_json j;
+  j["keys"] = keys;
+  j["measures"] = measures;
+  return j.dump();
+}
+
 }  // namespace
 
 void AddPlotCommand(CLI::App& app, CommandAction& action) {
   auto* sub = app.add_subcommand(
       "plot",
-      "Draw a PNG figure from a run CSV or a batch store: pmbc plot RUN.csv|RESULTS.sqlite\n"
-      "[--kind effluent|titration|drifts|blender|split|overlay|box] --out FILE.png\n"
-      "(pmbc plot --help lists every option).");
+      "Draw a figure (PNG, PDF or SVG) from run CSVs or a batch store: pmbc plot\n"
+      "RUN.csv|RESULTS.sqlite [--kind effluent|titration|drifts|blender|split|overlay|box|paired]\n"
+      "--out FILE.png|.pdf|.svg (pmbc plot --help lists every option).");
   sub->prefix_command();  // everything after `plot` goes to the script, --help included
   sub->set_help_flag();
   sub->callback([sub, &action] {
@@ -52,7 +85,7 @@ void AddPlotCommand(CLI::App& app, CommandAction& action) {
             "' is missing: run scripts/install-deps.sh (python3, python3-matplotlib) "
             "or set PMBC_PYTHON");
       }
-      std::vector<std::string> argv_s = {python, script};
+      std::vector<std::string> argv_s = {python, script, "--units-json", UnitsJson()};
       argv_s.insert(argv_s.end(), args.begin(), args.end());
       std::vector<char*> argv;
       for (std::string& a : argv_s) argv.push_back(a.data());

@@ -81,7 +81,11 @@ STEPS=(
   "plot-blender           pmbc plot @/run-blender.csv --kind blender --out @/plot-blender.png"
   "plot-split             pmbc plot @/run-ramp-computed.csv --kind split --out @/plot-split.png"
   "plot-overlay           pmbc plot @/run.csv @/run-exact.csv @/run-ida.csv --kind overlay --labels thesis,exact,ida --out @/plot-overlay.png"
-  "plot-box               pmbc plot @/batch.sqlite --kind box --measure iae --by coordinates --out @/plot-box.png"
+  "plot-box               pmbc plot @/batch.sqlite --kind box --measure iae --by split.fixed --out @/plot-box.png"
+  "plot-paired            pmbc plot @/batch.sqlite --kind paired --measure iae --by split.fixed --baseline 0.6 --out @/plot-paired.png --stats @/plot-paired.json"
+  "plot-base-flow         pmbc plot @/run.csv --kind effluent --base-flow --out @/plot-base-flow.png"
+  "plot-pdf               pmbc plot @/run.csv --kind effluent --out @/plot-effluent.pdf"
+  "plot-svg               pmbc plot @/run.csv --kind effluent --size 6x4 --dpi 72 --out @/plot-effluent.svg"
   # the command line itself (version: the provenance compare-outputs.sh masks in text files)
   "version                pmbc --version"
   "help                   pmbc --help"

@@ -203,7 +203,7 @@ std::vector<SafetyCase> Cases() {
        [](const ScratchDir& dir) { WriteText(dir / "x.png", "time_s,ph_out\n0,7\n"); },
        "plot x.png --out x.png",
        2,
-       "pmbc plot: error: --out 'x.png' is the same file as the input 'x.png'"},
+       "pmbc: error: --out 'x.png' is the same file as the input 'x.png'"},
       // signals: the work stops at its next step, every temporary removed; 128 + signal.
       {"estimator-study stopped by SIGINT",
        nullptr,

@@ -1,8 +1,16 @@
-// pmbc plot: every figure kind writes an 800 x 500 PNG from a small run; bad arguments exit 2
-// and write nothing.
+// pmbc plot: every figure kind drawn from real outputs of pmbc run and pmbc batch, then opened
+// and checked: the PNG's size from its header, PDF and SVG by their format, and what was drawn
+// from the --stats JSON (lines with points, labels with units, the run's set point, the paired
+// differences against pmbc report's per-case values). Bad input exits 2 with a `pmbc: error:`
+// line, no traceback, and writes nothing.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdint>
+#include <cstdlib>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -11,6 +19,7 @@
 namespace pmbc::app {
 namespace {
 
+using nlohmann::json;
 using test::Contains;
 using test::RunPmbc;
 using test::ScratchDir;
@@ -35,37 +44,65 @@ PngSize ReadPngSize(const std::string& bytes) {
   return {be32(16), be32(20)};
 }
 
+// Every axis of a --stats JSON holds a labelled y axis and at least one line or marker set
+// with a finite point; returns the number of finite points drawn.
+int CheckAxesDrawn(const json& stats) {
+  int total = 0;
+  EXPECT_FALSE(stats.at("axes").empty());
+  for (const json& ax : stats.at("axes")) {
+    int points = 0;
+    for (const json& line : ax.at("lines")) points += line.at("finite_points").get<int>();
+    for (const json& n : ax.at("collection_points")) points += n.get<int>();
+    EXPECT_GT(points, 0) << ax.dump();
+    EXPECT_FALSE(ax.at("ylabel").get<std::string>().empty()) << ax.dump();
+    total += points;
+  }
+  return total;
+}
+
+// The line labelled `label` in axis `axis`, or an empty object.
+json Line(const json& stats, std::size_t axis, const std::string& label) {
+  for (const json& line : stats.at("axes").at(axis).at("lines")) {
+    if (line.at("label") == label) return line;
+  }
+  ADD_FAILURE() << "no line '" << label << "' in " << stats.at("axes").at(axis).dump();
+  return json::object();
+}
+
 class PlotKinds : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     dir_ = new ScratchDir;
-    const std::string scenarios = std::string(PMBC_SOURCE_DIR) + "/scenarios/";
-    ASSERT_EQ(RunPmbc(*dir_, "run --duration 60 --out a.csv").exit_code, 0);
-    ASSERT_EQ(RunPmbc(*dir_, "run --duration 60 --seed 137 --split computed --out b.csv").exit_code,
-              0);
-    ASSERT_EQ(
-        RunPmbc(*dir_, "run --duration 60 --scenario '" + scenarios + "blender.toml' --out c.csv")
-            .exit_code,
-        0);
-    // A tiny batch store with the results table that --kind box reads.
-    const std::string db = (*dir_ / "r.sqlite").string();
-    const std::string py =
-        "/usr/bin/python3 -c \"import sqlite3; c = sqlite3.connect('" + db +
-        "'); c.execute('CREATE TABLE results (case_id TEXT, status TEXT, \\\"split.fixed\\\" REAL, "
-        "iae "
-        "REAL)'); c.executemany('INSERT INTO results VALUES (?,?,?,?)', [('a','ok',0.6,500.0),"
-        "('b','ok',0.6,520.0),('c','ok',0.75,480.0),('d','ok',0.75,470.0)]); c.commit()\"";
-    ASSERT_EQ(std::system(py.c_str()), 0);
+    const std::string src = PMBC_SOURCE_DIR;
+    const std::vector<std::string> commands = {
+        "run --duration 60 --out a.csv",
+        "run --duration 60 --scenario '" + src + "/scenarios/setpoint-5-step.toml' --out sp5.csv",
+        "run --duration 60 --seed 137 --split computed --out b.csv",
+        "run --duration 60 --scenario '" + src + "/scenarios/blender.toml' --out c.csv",
+        "batch '" + src + "/tests/data/study-small.toml' --db small.sqlite --progress none",
+        "report small.sqlite --per-case --csv --out per-case.csv"};
+    for (const std::string& c : commands) {
+      const auto r = RunPmbc(*dir_, c);
+      ASSERT_EQ(r.exit_code, 0) << c << "\n" << r.err;
+    }
   }
   static void TearDownTestSuite() {
     delete dir_;
     dir_ = nullptr;
   }
+  // Runs `pmbc plot ARGS --out OUT --stats OUT.json`; the figure's stats.
+  static json Plot(const std::string& args, const std::string& out) {
+    const std::string stats = out + ".json";
+    const auto r = RunPmbc(*dir_, "plot " + args + " --out " + out + " --stats " + stats);
+    EXPECT_EQ(r.exit_code, 0) << args << "\n" << r.err;
+    EXPECT_EQ(r.err, "");
+    return json::parse(test::ReadText(*dir_ / stats), nullptr, false);
+  }
   static ScratchDir* dir_;
 };
 ScratchDir* PlotKinds::dir_ = nullptr;
 
-TEST_F(PlotKinds, EachKindWritesAnEightHundredByFiveHundredPng) {
+TEST_F(PlotKinds, EachKindDrawsAnEightHundredByFiveHundredPngWithUnitsInItsLegend) {
   const std::vector<std::pair<std::string, std::string>> cases = {
       {"effluent", "a.csv"},
       {"titration", "a.csv --times 10,50"},
@@ -73,12 +110,20 @@ TEST_F(PlotKinds, EachKindWritesAnEightHundredByFiveHundredPng) {
       {"split", "b.csv"},
       {"blender", "c.csv"},
       {"overlay", "a.csv b.csv --labels fixed,computed"},
-      {"box", "r.sqlite --measure iae --by split.fixed"}};
+      {"box", "small.sqlite --measure iae --by split.fixed"},
+      {"paired", "small.sqlite --measure iae --by split.fixed --baseline 0.6"}};
   for (const auto& [kind, inputs] : cases) {
     SCOPED_TRACE(kind);
     const std::string out = kind + ".png";
-    const auto r = RunPmbc(*dir_, "plot " + inputs + " --kind " + kind + " --out " + out);
-    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const json stats = Plot(inputs + " --kind " + kind, out);
+    ASSERT_FALSE(stats.is_discarded());
+    EXPECT_EQ(stats.at("kind"), kind);
+    EXPECT_GT(CheckAxesDrawn(stats), 0);
+    for (const json& ax : stats.at("axes")) {
+      for (const json& entry : ax.at("legend")) {
+        EXPECT_TRUE(Contains(entry.get<std::string>(), "[")) << "a legend entry without a unit";
+      }
+    }
     const std::string bytes = test::ReadText(*dir_ / out);
     EXPECT_GT(bytes.size(), 5000u);
     const PngSize size = ReadPngSize(bytes);
@@ -87,31 +132,177 @@ TEST_F(PlotKinds, EachKindWritesAnEightHundredByFiveHundredPng) {
   }
 }
 
-TEST_F(PlotKinds, DefaultKindIsTheEffluent) {
-  const auto r = RunPmbc(*dir_, "plot a.csv --out default.png");
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_EQ(ReadPngSize(test::ReadText(*dir_ / "default.png")).width, 800u);
+TEST_F(PlotKinds, TheSetPointIsTheRunsStepLine) {
+  for (const auto& [csv, set_point] :
+       std::vector<std::pair<std::string, double>>{{"a.csv", 7.0}, {"sp5.csv", 5.0}}) {
+    SCOPED_TRACE(csv);
+    const json stats = Plot(csv, csv + ".png");
+    const json line = Line(stats, 0, "set point [pH]");
+    EXPECT_EQ(line.at("y_min").get<double>(), set_point);
+    EXPECT_EQ(line.at("y_max").get<double>(), set_point);
+    // One point per row of the run: drawn from the data, not a constant line.
+    EXPECT_EQ(line.at("points").get<std::size_t>(), test::ReadCsvText(*dir_ / csv).rows.size());
+  }
+  // Two runs with different set points: one line each, at their own values.
+  const json stats = Plot("a.csv sp5.csv --kind overlay --labels seven,five", "ov.png");
+  EXPECT_EQ(Line(stats, 0, "set point of seven [pH]").at("y_max").get<double>(), 7.0);
+  EXPECT_EQ(Line(stats, 0, "set point of five [pH]").at("y_max").get<double>(), 5.0);
+  EXPECT_EQ(Line(Plot("c.csv --kind blender", "bl.png"), 0, "set point [pH]").at("y_max"), 7.0);
 }
 
-TEST(PlotErrors, BadArgumentsExitTwoAndWriteNothing) {
+TEST_F(PlotKinds, TheBaseFlowPanelShowsTheValveAndItsSetPointInLitresPerMinute) {
+  const json stats = Plot("a.csv --base-flow", "bf.png");
+  ASSERT_EQ(stats.at("axes").size(), 2u);
+  EXPECT_EQ(stats["axes"][1]["ylabel"], "base flow [L/min]");
+  const json valve = Line(stats, 1, "base flow (valve) [L/min]");
+  EXPECT_GT(valve.at("y_min").get<double>(), 0.0);
+  EXPECT_LE(valve.at("y_max").get<double>(), 1.5);  // controller.base_flow_max_lpm
+  Line(stats, 1, "base flow set point [L/min]");
+}
+
+TEST_F(PlotKinds, BoxGroupsByTheStudyAxisWithUnits) {
+  const json stats = Plot("small.sqlite --kind box --by split.fixed --measure iae", "box.png");
+  const json& ax = stats.at("axes").at(0);
+  EXPECT_EQ(ax.at("xlabel"), "split.fixed [-]");  // the key registry's unit
+  EXPECT_EQ(ax.at("ylabel"), "iae [pH s]");       // the measure's unit
+  EXPECT_EQ(ax.at("xticklabels"), json::parse(R"(["0.6", "0.75"])"));
+  // Two seeds per setting: one marker per case.
+  EXPECT_EQ(ax.at("lines").back().at("points").get<int>() +
+                ax.at("lines")[ax.at("lines").size() - 2].at("points").get<int>(),
+            4);
+}
+
+TEST_F(PlotKinds, PairedDifferencesAreSeedBySeedWithAStudentTInterval) {
+  const json stats = Plot("small.sqlite --kind paired --by split.fixed --baseline 0.6", "pd.png");
+  // The expected differences from pmbc report's per-case table.
+  const test::CsvText cases = test::ReadCsvText(*dir_ / "per-case.csv");
+  std::map<std::string, std::map<std::string, double>> iae;  // setting -> seed -> iae
+  for (const auto& row : cases.rows) {
+    iae[row[cases.Col("split.fixed")]][row[cases.Col("seed")]] = std::stod(row[cases.Col("iae")]);
+  }
+  ASSERT_EQ(iae.size(), 2u);
+  std::vector<double> d;
+  for (const auto& [seed, value] : iae["0.75"]) d.push_back(value - iae["0.6"].at(seed));
+  ASSERT_EQ(d.size(), 2u);
+  const double mean = 0.5 * (d[0] + d[1]);
+  const double sd = std::abs(d[0] - d[1]) / std::sqrt(2.0);
+  const double t = 12.706204736174707;  // t(0.975, 1 degree of freedom)
+  const json& s = stats.at("paired").at("settings").at(0);
+  EXPECT_EQ(s.at("setting"), "0.75");
+  EXPECT_EQ(s.at("n"), 2);
+  EXPECT_NEAR(s.at("mean").get<double>(), mean, 1e-9 * std::abs(mean));
+  EXPECT_NEAR(s.at("t").get<double>(), t, 1e-9);
+  EXPECT_NEAR(s.at("half_width").get<double>(), t * sd / std::sqrt(2.0), 1e-6);
+  const json& ax = stats.at("axes").at(0);
+  EXPECT_EQ(ax.at("xlabel"), "split.fixed [-]");
+  EXPECT_EQ(ax.at("ylabel"), "iae - iae at split.fixed = 0.6 [pH s]");
+  EXPECT_EQ(Line(stats, 0, "one seed [pH s]").at("points"), 2);
+}
+
+TEST_F(PlotKinds, PdfAndSvgAndTheSizeInInchesAtTheDpi) {
+  const auto r = RunPmbc(*dir_, "plot a.csv --size 6x4 --dpi 50 --out small.png");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const PngSize size = ReadPngSize(test::ReadText(*dir_ / "small.png"));
+  EXPECT_EQ(size.width, 300u);
+  EXPECT_EQ(size.height, 200u);
+
+  ASSERT_EQ(RunPmbc(*dir_, "plot a.csv --out a.pdf").exit_code, 0);
+  EXPECT_EQ(test::ReadText(*dir_ / "a.pdf").substr(0, 5), "%PDF-");
+  ASSERT_EQ(RunPmbc(*dir_, "plot a.csv --kind drifts --out a.svg").exit_code, 0);
+  const std::string svg = (dir_->work() / "a.svg").string();
+  const std::string parse =
+      "/usr/bin/python3 -c \"import sys, xml.etree.ElementTree as E; "
+      "r = E.parse(sys.argv[1]).getroot(); sys.exit(0 if r.tag.endswith('svg') else 1)\" '" +
+      svg + "'";
+  EXPECT_EQ(std::system(parse.c_str()), 0) << "a.svg is not an SVG document";
+}
+
+TEST_F(PlotKinds, SameInputsSameBytes) {
+  for (const std::string ext : {"png", "pdf", "svg"}) {
+    SCOPED_TRACE(ext);
+    for (const std::string name : {"r1.", "r2."}) {
+      ASSERT_EQ(RunPmbc(*dir_, "plot sp5.csv --size 3x2 --dpi 40 --out " + name + ext).exit_code,
+                0);
+    }
+    EXPECT_EQ(test::ReadText(*dir_ / ("r1." + ext)), test::ReadText(*dir_ / ("r2." + ext)));
+  }
+}
+
+TEST(PlotErrors, BadInputExitsTwoWithOneLineAndWritesNothing) {
   ScratchDir dir;
+  const std::string src = PMBC_SOURCE_DIR;
   ASSERT_EQ(RunPmbc(dir, "run --duration 10 --out a.csv").exit_code, 0);
+  ASSERT_EQ(
+      RunPmbc(dir, "batch '" + src + "/tests/data/study-small.toml' --db r.sqlite --progress none")
+          .exit_code,
+      0);
+  // A binary file, an empty CSV, a header only, a CSV of other columns, a db without results.
+  ASSERT_EQ(std::system(("head -c 4096 '" PMBC_EXE "' > '" + (dir.work() / "bin.csv").string() +
+                         "' && : > '" + (dir.work() / "empty.csv").string() + "' && head -1 '" +
+                         (dir.work() / "a.csv").string() + "' > '" +
+                         (dir.work() / "header.csv").string() + "' && printf 'x,y\\n1,2\\n' > '" +
+                         (dir.work() / "xy.csv").string() + "'")
+                            .c_str()),
+            0);
+  ASSERT_EQ(std::system(("/usr/bin/python3 -c \"import sqlite3; c = sqlite3.connect('" +
+                         (dir.work() / "none.sqlite").string() +
+                         "'); c.execute('CREATE TABLE t (a)'); c.commit()\"")
+                            .c_str()),
+            0);
+  const std::vector<std::string> before = dir.WorkEntries();
   const std::vector<std::pair<std::string, std::string>> cases = {
       {"plot missing.csv --out x.png", "'missing.csv': cannot open for reading"},
-      {"plot a.csv --kind bogus --out x.png", "invalid choice"},
+      {"plot bin.csv --out x.png", "bin.csv: not a text file"},
+      {"plot empty.csv --out x.png", "empty.csv: empty file; expected a run CSV (pmbc run --out)"},
+      {"plot header.csv --out x.png", "header.csv: a header and no rows"},
+      {"plot xy.csv --out x.png", "xy.csv: missing column(s) time_s, ph_out, ph_out_meas"},
       {"plot a.csv --kind blender --out x.png", "missing column(s) ph_blend"},
       {"plot a.csv --kind overlay --out x.png", "needs two or more"},
-      {"plot a.csv --out x.jpg", "must name a .png"},
-      {"plot a.csv", "--out"},
-      {"plot a.csv --kind box --out x.png", "not an SQLite store"},
-      {"plot a.csv --out nowhere/x.png", "the folder 'nowhere' does not exist"}};
+      {"plot a.csv --kind bogus --out x.png", "invalid choice"},
+      {"plot a.csv --out x.jpg", "the extension must be one of .png, .pdf, .svg"},
+      {"plot a.csv --out x.png --size 8x0.5", "--size: '8x0.5': each side must be 1-50 in"},
+      {"plot a.csv --out x.png --size 8", "--size: '8' is not WxH in inches"},
+      {"plot a.csv --out x.png --dpi 5", "--dpi: 5 is outside 10-1200 dots per inch"},
+      {"plot a.csv --out x.png --dpi inf", "--dpi: inf is outside 10-1200"},
+      {"plot a.csv --out x.png --size 50x50 --dpi 1000", "more than 20000 pixels a side"},
+      {"plot a.csv", "the following arguments are required: --out"},
+      {"plot a.csv --kind box --by split.fixed --out x.png", "a.csv: not an SQLite store"},
+      {"plot none.sqlite --kind box --by split.fixed --out x.png", "none.sqlite: no results table"},
+      {"plot r.sqlite --out x.png", "r.sqlite is an SQLite store, not a run CSV"},
+      {"plot r.sqlite --kind box --by split --out x.png",
+       "--by: 'split' is not an axis of r.sqlite; its axes: split.fixed"},
+      {"plot r.sqlite --kind box --out x.png", "--kind box needs --by AXIS; its axes: split.fixed"},
+      {"plot r.sqlite --kind box --by split.fixed --measure seed --out x.png",
+       "--measure: 'seed' is not a measure of r.sqlite; its measures: iae, iae_0_1700"},
+      {"plot r.sqlite --kind paired --by split.fixed --out x.png",
+       "needs --baseline VALUE, one of the settings of split.fixed: 0.6, 0.75"},
+      {"plot r.sqlite --kind paired --by split.fixed --baseline 0.7 --out x.png",
+       "--baseline: '0.7' is not a setting of split.fixed; its settings: 0.6, 0.75"},
+      {"plot a.csv --out nowhere/x.png", "the folder 'nowhere' does not exist"},
+      {"plot a.csv --out x.png --stats x.png", "--stats 'x.png': give a .json file"}};
   for (const auto& [args, message] : cases) {
     SCOPED_TRACE(args);
     const auto r = RunPmbc(dir, args);
     EXPECT_EQ(r.exit_code, 2);
+    EXPECT_EQ(r.err.rfind("pmbc: error: ", 0), 0u) << r.err;
     EXPECT_TRUE(Contains(r.err, message));
+    EXPECT_EQ(test::SplitLines(r.err).size(), 1u) << r.err;  // one line, no traceback
   }
-  EXPECT_EQ(dir.WorkEntries(), std::vector<std::string>{"a.csv"});
+  EXPECT_EQ(dir.WorkEntries(), before);
+}
+
+TEST(PlotErrors, AnUnexpectedFailureIsOneLineAndExitOne) {
+  ScratchDir dir;
+  // A run CSV whose influent temperature is 0 K: Ka = exp(-dG / (R T)) divides by zero inside
+  // the titration figure, a failure the script does not foresee.
+  std::string csv = "time_s,weak_acid_in,strong_acid_in,salt_in,dg_in,t_in_k,af_fict,dg_fict\n";
+  csv += "0,0.01,0.001,0,9000,0,0.01,9000\n";
+  { std::ofstream(dir.work() / "zero.csv") << csv; }
+  const auto r = RunPmbc(dir, "plot zero.csv --kind titration --out x.png");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_TRUE(Contains(r.err, "pmbc: error: the plot failed unexpectedly (ZeroDivisionError"));
+  EXPECT_FALSE(Contains(r.err, "Traceback"));
+  EXPECT_EQ(dir.WorkEntries(), std::vector<std::string>{"zero.csv"});
 }
 
 }  // namespace
