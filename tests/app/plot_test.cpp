@@ -124,6 +124,10 @@ TEST_F(PlotKinds, EachKindDrawsAnEightHundredByFiveHundredPngWithUnitsInItsLegen
         EXPECT_TRUE(Contains(entry.get<std::string>(), "[")) << "a legend entry without a unit";
       }
     }
+    if (kind == "effluent" || kind == "blender") {  // the run's set point, 7
+      EXPECT_EQ(Line(stats, 0, "set point [pH]").at("y_min"), 7.0);
+      EXPECT_EQ(Line(stats, 0, "set point [pH]").at("y_max"), 7.0);
+    }
     const std::string bytes = test::ReadText(*dir_ / out);
     EXPECT_GT(bytes.size(), 5000u);
     const PngSize size = ReadPngSize(bytes);
@@ -133,21 +137,17 @@ TEST_F(PlotKinds, EachKindDrawsAnEightHundredByFiveHundredPngWithUnitsInItsLegen
 }
 
 TEST_F(PlotKinds, TheSetPointIsTheRunsStepLine) {
-  for (const auto& [csv, set_point] :
-       std::vector<std::pair<std::string, double>>{{"a.csv", 7.0}, {"sp5.csv", 5.0}}) {
-    SCOPED_TRACE(csv);
-    const json stats = Plot(csv, csv + ".png");
-    const json line = Line(stats, 0, "set point [pH]");
-    EXPECT_EQ(line.at("y_min").get<double>(), set_point);
-    EXPECT_EQ(line.at("y_max").get<double>(), set_point);
-    // One point per row of the run: drawn from the data, not a constant line.
-    EXPECT_EQ(line.at("points").get<std::size_t>(), test::ReadCsvText(*dir_ / csv).rows.size());
-  }
+  // Section 6.9's set point 5 (controller.setpoint_ph), not a fixed line at 7.
+  const json one = Plot("sp5.csv", "sp5.png");
+  const json line = Line(one, 0, "set point [pH]");
+  EXPECT_EQ(line.at("y_min").get<double>(), 5.0);
+  EXPECT_EQ(line.at("y_max").get<double>(), 5.0);
+  // One point per row of the run: drawn from the data, not a constant line.
+  EXPECT_EQ(line.at("points").get<std::size_t>(), test::ReadCsvText(*dir_ / "sp5.csv").rows.size());
   // Two runs with different set points: one line each, at their own values.
-  const json stats = Plot("a.csv sp5.csv --kind overlay --labels seven,five", "ov.png");
-  EXPECT_EQ(Line(stats, 0, "set point of seven [pH]").at("y_max").get<double>(), 7.0);
-  EXPECT_EQ(Line(stats, 0, "set point of five [pH]").at("y_max").get<double>(), 5.0);
-  EXPECT_EQ(Line(Plot("c.csv --kind blender", "bl.png"), 0, "set point [pH]").at("y_max"), 7.0);
+  const json two = Plot("a.csv sp5.csv --kind overlay --labels seven,five", "ov.png");
+  EXPECT_EQ(Line(two, 0, "set point of seven [pH]").at("y_max").get<double>(), 7.0);
+  EXPECT_EQ(Line(two, 0, "set point of five [pH]").at("y_max").get<double>(), 5.0);
 }
 
 TEST_F(PlotKinds, TheBaseFlowPanelShowsTheValveAndItsSetPointInLitresPerMinute) {
@@ -199,32 +199,23 @@ TEST_F(PlotKinds, PairedDifferencesAreSeedBySeedWithAStudentTInterval) {
   EXPECT_EQ(Line(stats, 0, "one seed [pH s]").at("points"), 2);
 }
 
-TEST_F(PlotKinds, PdfAndSvgAndTheSizeInInchesAtTheDpi) {
-  const auto r = RunPmbc(*dir_, "plot a.csv --size 6x4 --dpi 50 --out small.png");
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  const PngSize size = ReadPngSize(test::ReadText(*dir_ / "small.png"));
+TEST_F(PlotKinds, PngPdfSvgInTheSizeAtTheDpiSameInputsSameBytes) {
+  for (const std::string name : {"s1.png", "s2.png", "s1.pdf", "s2.pdf", "s1.svg", "s2.svg"}) {
+    const auto r = RunPmbc(*dir_, "plot sp5.csv --size 6x4 --dpi 50 --out " + name);
+    ASSERT_EQ(r.exit_code, 0) << name << "\n" << r.err;
+  }
+  const PngSize size = ReadPngSize(test::ReadText(*dir_ / "s1.png"));
   EXPECT_EQ(size.width, 300u);
   EXPECT_EQ(size.height, 200u);
-
-  ASSERT_EQ(RunPmbc(*dir_, "plot a.csv --out a.pdf").exit_code, 0);
-  EXPECT_EQ(test::ReadText(*dir_ / "a.pdf").substr(0, 5), "%PDF-");
-  ASSERT_EQ(RunPmbc(*dir_, "plot a.csv --kind drifts --out a.svg").exit_code, 0);
-  const std::string svg = (dir_->work() / "a.svg").string();
+  EXPECT_EQ(test::ReadText(*dir_ / "s1.pdf").substr(0, 5), "%PDF-");
+  const std::string svg = (dir_->work() / "s1.svg").string();
   const std::string parse =
       "/usr/bin/python3 -c \"import sys, xml.etree.ElementTree as E; "
       "r = E.parse(sys.argv[1]).getroot(); sys.exit(0 if r.tag.endswith('svg') else 1)\" '" +
       svg + "'";
-  EXPECT_EQ(std::system(parse.c_str()), 0) << "a.svg is not an SVG document";
-}
-
-TEST_F(PlotKinds, SameInputsSameBytes) {
+  EXPECT_EQ(std::system(parse.c_str()), 0) << "s1.svg is not an SVG document";
   for (const std::string ext : {"png", "pdf", "svg"}) {
-    SCOPED_TRACE(ext);
-    for (const std::string name : {"r1.", "r2."}) {
-      ASSERT_EQ(RunPmbc(*dir_, "plot sp5.csv --size 3x2 --dpi 40 --out " + name + ext).exit_code,
-                0);
-    }
-    EXPECT_EQ(test::ReadText(*dir_ / ("r1." + ext)), test::ReadText(*dir_ / ("r2." + ext)));
+    EXPECT_EQ(test::ReadText(*dir_ / ("s1." + ext)), test::ReadText(*dir_ / ("s2." + ext))) << ext;
   }
 }
 
