@@ -25,7 +25,7 @@ PROVENANCE_KEYS=(pmbc_version revision build_type compiler)
 # Files not compared (globs relative to the folder), with the reason.
 SKIP=(
   'batch.sqlite'      # wall times (timings table), thread-order page layout: compared as batch-*.json
-  'batch.sqlite-*'    # -wal/-shm left by the box plot's read-only open
+  'batch.sqlite-*'    # -wal/-shm (left by the box plot's read-only open before issue 20)
 )
 DIFFS_SHOWN=3         # how many differing text files get a diff
 DIFF_LINES=20         # lines of each diff

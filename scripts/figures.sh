@@ -4,7 +4,7 @@
 #   bash scripts/figures.sh BUILD_DIR      e.g. bash scripts/figures.sh build
 # BUILD_DIR holds app/pmbc. The inputs (runs, a batch db) are written to a temporary folder,
 # removed at the end; the figures overwrite the tracked files above. Same build, same bytes.
-# Needs Debian's python3 with matplotlib (as `pmbc plot` does). Takes about 15 s.
+# Needs Debian's python3 with matplotlib (as `pmbc plot` does). Takes under a minute.
 set -euo pipefail
 
 [[ $# -eq 1 ]] || { echo "usage: bash scripts/figures.sh BUILD_DIR" >&2; exit 2; }

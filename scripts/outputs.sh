@@ -17,7 +17,7 @@
 #   - batch.sqlite is dumped to batch-results.json and batch-study.json (the results table
 #     ordered by case_id, the study row without study_file); the db itself stays, but it holds
 #     the timings table and its page layout depends on the threads' order, so
-#     compare-outputs.sh skips it (and the -wal/-shm files `pmbc plot --kind box` leaves).
+#     compare-outputs.sh skips it (and -wal/-shm files, which pmbc plot before issue 20 left).
 set -euo pipefail
 
 usage() { echo "usage: bash scripts/outputs.sh PMBC OUT_DIR" >&2; exit 2; }
