@@ -172,6 +172,21 @@ TEST_F(PlotKinds, BoxGroupsByTheStudyAxisWithUnits) {
             4);
 }
 
+TEST_F(PlotKinds, AShortcutAxisIsLabelledWithTheUnitOfTheKeyItSets) {
+  // `setpoint` sets controller.setpoint_ph [pH] (docs/batch.md's shortcuts).
+  {
+    std::ofstream(dir_->work() / "sp.toml")
+        << "[study]\nname = \"sp\"\nbase = \"step\"\nseeds = [747, 137]\n[set]\nduration = 60\n"
+           "[[axis]]\nkey = \"setpoint\"\nvalues = [6.5, 7.5]\n";
+  }
+  const auto r = RunPmbc(*dir_, "batch sp.toml --db sp.sqlite --progress none");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json stats = Plot("sp.sqlite --kind box --by setpoint --measure base_used_l", "sp.png");
+  EXPECT_EQ(stats.at("axes").at(0).at("xlabel"), "setpoint [pH]");
+  EXPECT_EQ(stats.at("axes").at(0).at("ylabel"), "base_used_l [L]");
+  EXPECT_EQ(stats.at("axes").at(0).at("xticklabels"), json::parse(R"(["6.5", "7.5"])"));
+}
+
 TEST_F(PlotKinds, PairedDifferencesAreSeedBySeedWithAStudentTInterval) {
   const json stats = Plot("small.sqlite --kind paired --by split.fixed --baseline 0.6", "pd.png");
   // The expected differences from pmbc report's per-case table.

@@ -84,5 +84,25 @@ TEST(ScenarioKeys, InfinityAndNanAreOutsideEveryNumericRange) {
   }
 }
 
+// ScenarioKeyUnits (pmbc plot's axis labels): one entry per key, as section.key, with the
+// registry's unit ("-" for none), in the registry's order.
+TEST(ScenarioKeyUnits, EveryKeyDottedWithItsUnit) {
+  const auto units = ScenarioKeyUnits();
+  ASSERT_EQ(units.size(), Keys().size());
+  for (std::size_t i = 0; i < units.size(); ++i) {
+    const Key& k = Keys()[i];
+    EXPECT_EQ(units[i].first, k.section + "." + k.name);
+    EXPECT_EQ(units[i].second, k.unit.empty() ? "-" : k.unit);
+  }
+  auto unit_of = [&units](const std::string& key) {
+    for (const auto& [name, unit] : units) {
+      if (name == key) return unit;
+    }
+    return std::string("(missing)");
+  };
+  EXPECT_EQ(unit_of("controller.setpoint_ph"), "pH");
+  EXPECT_EQ(unit_of("controller.base_flow_max_lpm"), "L/min");
+}
+
 }  // namespace
 }  // namespace pmbc::scenario
