@@ -55,15 +55,13 @@ void AddBatchFlags(CLI::App& sub, BatchConfig& cfg, bool threads) {
 
 void FinishBatchFlags(CLI::App& sub, BatchConfig& cfg) {
   FinishInputFile(cfg.study_input);
-  cfg.study = cfg.study_input.path;
-  cfg.study_name = cfg.study_input.name;
   cfg.tolerance_given = sub.count("--tolerance") > 0;
 }
 
 BatchPlan ReadBatch(const BatchConfig& cfg) {
   // Every path before the work: the study and the golden file are readable files, the db is
   // a file that can be written (a db that exists is resumed) and is neither of them.
-  io::CheckPaths({{cfg.study_name, cfg.study}, {"--compare", cfg.compare}}, {{"--db", cfg.db}});
+  io::CheckPaths({cfg.study_input.Named(), {"--compare", cfg.compare}}, {{"--db", cfg.db}});
   BatchPlan plan;
   plan.cfg = cfg;
   plan.progress_mode = ParseProgressMode(cfg.progress);
@@ -71,13 +69,13 @@ BatchPlan ReadBatch(const BatchConfig& cfg) {
     throw io::InputError("--tolerance applies only with --compare GOLDEN.csv");
   }
   plan.tolerances = batch::ParseTolerances(cfg.tolerance);
-  plan.study = batch::LoadStudyFile(cfg.study);
+  plan.study = batch::LoadStudyFile(cfg.study_input.path);
   if (!cfg.compare.empty()) {
     // Read and checked against the study before the db is opened and any case runs: a bad
     // golden file is exit code 2 at once, with no db created or changed.
     io::CheckInputFile({"--compare", cfg.compare});
     plan.golden = io::ReadCsvFile(cfg.compare);
-    batch::CheckGolden(batch::ParseDesign(batch::MakeStudyRecord(plan.study, cfg.study)),
+    batch::CheckGolden(batch::ParseDesign(batch::MakeStudyRecord(plan.study, cfg.study_input.path)),
                        *plan.golden);
   }
   return plan;
@@ -110,7 +108,7 @@ void OpenBatchDb(BatchPlan& plan) {
       batch::ResumeStudy(*plan.db,
                          st,
                          cfg.db,
-                         cfg.study,
+                         cfg.study_input.path,
                          batch::ResumeOptions{.retry_failed = cfg.retry_failed,
                                               .allow_mixed_revisions = cfg.allow_mixed_revisions});
   plan.record = std::move(resume.record);

@@ -23,8 +23,6 @@ namespace pmbc::app {
 //! The flags of `pmbc batch` (docs/batch.md).
 struct BatchConfig {
   InputFile study_input;  //!< the argument or --in
-  std::string study;
-  std::string study_name = "study";  //!< how messages name it: "study" or "--in"
   std::string db;
   int jobs = 1;  //!< threads (the threaded runner only)
   std::string progress = "auto";

@@ -255,7 +255,7 @@ int RunWorker(const BatchConfig& cfg, int rank, int size) {
   std::optional<batch::Study> st;
   std::string error;
   try {
-    st = batch::LoadStudyFile(cfg.study);
+    st = batch::LoadStudyFile(cfg.study_input.path);
   } catch (const std::exception& e) {
     error = e.what();
   }

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "commands.hpp"
+#include "io/paths.hpp"
 
 namespace pmbc::app {
 
@@ -29,6 +30,9 @@ struct InputFile {
   std::string flag;        //!< as --in
   CLI::Option* positional_option = nullptr;
   CLI::Option* flag_option = nullptr;
+
+  //! The input as the path checks name it (after FinishInputFile).
+  [[nodiscard]] io::NamedPath Named() const { return {name, path}; }
 };
 
 //! Registers the argument `name` and `--in FILE` (help `help`) on `sub`, both for `in`.

@@ -47,8 +47,6 @@ constexpr NameTable<Dilution> kDilutionNames{
 
 struct EstimateArgs {
   InputFile input;  //!< the argument or --in
-  std::string in_path;
-  std::string in_name = "--in";  //!< how the messages name the input
   std::string out_path;
   std::string curve_path;
   std::string from;
@@ -147,16 +145,17 @@ int RunEstimate(const EstimateArgs& a) {
   io::InstallInterruptHandlers();  // checked before every fit
   const Settings s = CheckSettings(a);
   // Every path before any work: the outputs are distinct from the input and each other.
-  io::CheckPaths({{a.in_name, a.in_path}}, {{"--out", a.out_path}, {"--curve", a.curve_path}});
-  const io::CsvTable table = io::ReadCsvFile(a.in_path);
+  io::CheckPaths({a.input.Named()}, {{"--out", a.out_path}, {"--curve", a.curve_path}});
+  const io::CsvTable table = io::ReadCsvFile(a.input.path);
   const bool run_csv = scenario::IsRunCsv(table);
   if (!run_csv && a.adapted_only) {
-    throw io::InputError("--adapted-only: " + a.in_path +
+    throw io::InputError("--adapted-only: " + a.input.path +
                          " is not a pmbc run CSV (no ph_in_filt ... adapted columns)");
   }
   if (!run_csv && s.thesis) {
     throw io::InputError("--estimator thesis: AdaptPar needs the controller's flows and split; " +
-                         a.in_path + " is a point log, not a pmbc run CSV; use --estimator ceres");
+                         a.input.path +
+                         " is a point log, not a pmbc run CSV; use --estimator ceres");
   }
   int skipped = 0;
   const scenario::EstimateReadOptions read = ReadOptions(s, a);
@@ -165,7 +164,7 @@ int RunEstimate(const EstimateArgs& a) {
               : scenario::PointLogGroups(table, read, skipped);
   if (groups.empty()) {
     throw io::InputError(
-        a.in_path + ": no readings to fit" +
+        a.input.path + ": no readings to fit" +
         (s.from || s.to ? std::string(" in the window --from/--to") : std::string()) +
         (a.adapted_only ? std::string(" with adapted = 1") : std::string()));
   }
@@ -217,7 +216,7 @@ int RunEstimate(const EstimateArgs& a) {
 
   int n_read = 0;
   for (const estimation::ReadingGroup& g : groups) n_read += static_cast<int>(g.readings.size());
-  std::cout << "pmbc estimate: " << a.in_path << " (" << (run_csv ? "pmbc run CSV" : "point log")
+  std::cout << "pmbc estimate: " << a.input.path << " (" << (run_csv ? "pmbc run CSV" : "point log")
             << "), " << n_read << " readings in " << groups.size()
             << (groups.size() == 1 ? " fit" : " fits") << "; " << a.estimator
             << (s.thesis ? "" : " " + a.residual) << ", weights " << a.weights;
@@ -331,8 +330,6 @@ void AddEstimateCommand(CLI::App& app, CommandAction& action) {
   AddProgressOption(*sub, args->progress, ProgressMode::kNone);
   sub->callback([&action, args, residual, covariance, start] {
     FinishInputFile(args->input);
-    args->in_path = args->input.path;
-    args->in_name = args->input.name;
     args->ceres_only_given = residual->count() > 0 || covariance->count() > 0 || start->count() > 0;
     action = [args] { return RunEstimate(*args); };
   });

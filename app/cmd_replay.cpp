@@ -28,8 +28,6 @@ namespace {
 
 struct ReplayConfig {
   InputFile input;  //!< the argument or --in
-  std::string inputs_path;
-  std::string inputs_name = "inputs";  //!< how messages name it: "inputs" or "--in"
   std::string engine = "thesis";
   int substeps = 1;
   std::string out_path;
@@ -119,8 +117,6 @@ void AddReplayCommand(CLI::App& app, CommandAction& action) {
   AddFlagOptions(*sub, IdaFlags(), cfg->ida);
   sub->callback([cfg, &action] {
     FinishInputFile(cfg->input);
-    cfg->inputs_path = cfg->input.path;
-    cfg->inputs_name = cfg->input.name;
     action = [cfg] {
       io::InstallInterruptHandlers();  // checked at every pass
       model::EngineKind kind{};
@@ -146,14 +142,14 @@ void AddReplayCommand(CLI::App& app, CommandAction& action) {
       // it and from each other.
       const io::NamedPath out_path{"--out", cfg->out_path};
       const io::NamedPath summary_path{"--summary", cfg->summary_path};
-      io::CheckPaths({{cfg->inputs_name, cfg->inputs_path}}, {out_path, summary_path});
+      io::CheckPaths({cfg->input.Named()}, {out_path, summary_path});
       // The inputs, every row checked before the work, then read again row by row as the
       // replay goes (memory independent of the file's length).
-      std::ifstream in = OpenInputs(cfg->inputs_path);
-      scenario::CheckInputsCsv(in, cfg->inputs_path);
+      std::ifstream in = OpenInputs(cfg->input.path);
+      scenario::CheckInputsCsv(in, cfg->input.path);
       in.clear();
       in.seekg(0);
-      scenario::RecordedInputsReader reader(in, cfg->inputs_path);
+      scenario::RecordedInputsReader reader(in, cfg->input.path);
       const bool blender = reader.plant().blender;
 
       // The outputs, all or nothing: the states rows streamed to a temporary as the passes
@@ -190,7 +186,7 @@ void AddReplayCommand(CLI::App& app, CommandAction& action) {
       const double wall_s =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       if (summary != nullptr) {
-        nlohmann::ordered_json j = scenario::ReplaySummaryJson(cfg->inputs_path,
+        nlohmann::ordered_json j = scenario::ReplaySummaryJson(cfg->input.path,
                                                                kind,
                                                                options,
                                                                cfg->substeps,

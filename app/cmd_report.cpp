@@ -19,8 +19,6 @@ namespace {
 
 struct ReportConfig {
   InputFile db_input;  //!< the argument or --in
-  std::string db;
-  std::string db_name = "db";  //!< how messages name it: "db" or "--in"
   std::string by;
   bool by_given = false;
   std::string measures;
@@ -48,14 +46,16 @@ int RunReport(const ReportConfig& cfg) {
   // The db opened first (read only; its own message says how to make one), then every path
   // checked before any output: --out must not be the db.
   std::error_code exists_ec;
-  if (std::filesystem::exists(cfg.db, exists_ec))
-    io::CheckInputFile({cfg.db_name, cfg.db});  // no FIFO
-  const std::unique_ptr<batch::ResultsDb> db = batch::ResultsDb::OpenExisting(cfg.db);
+  if (std::filesystem::exists(cfg.db_input.path, exists_ec))
+    io::CheckInputFile(cfg.db_input.Named());  // no FIFO
+  const std::unique_ptr<batch::ResultsDb> db = batch::ResultsDb::OpenExisting(cfg.db_input.path);
   const bool to_stdout = cfg.out.empty() || cfg.out == "-";
-  io::CheckPaths({{cfg.db_name, cfg.db}}, {{"--out", to_stdout ? std::string() : cfg.out}});
+  io::CheckPaths({cfg.db_input.Named()}, {{"--out", to_stdout ? std::string() : cfg.out}});
   const auto study = db->ReadStudy();
   if (!study)
-    throw io::InputError(cfg.db + ": holds no study yet; run pmbc batch STUDY.toml --db " + cfg.db);
+    throw io::InputError(cfg.db_input.path +
+                         ": holds no study yet; run pmbc batch STUDY.toml --db " +
+                         cfg.db_input.path);
   const batch::ReportDesign design = batch::ParseDesign(*study);
   batch::ReportOptions o;
   o.csv = cfg.csv;
@@ -114,8 +114,6 @@ void AddReportCommand(CLI::App& app, CommandAction& action) {
       ->default_str("(stdout)");
   sub->callback([cfg, by, &action] {
     FinishInputFile(cfg->db_input);
-    cfg->db = cfg->db_input.path;
-    cfg->db_name = cfg->db_input.name;
     cfg->by_given = by->count() > 0;
     action = [cfg] { return RunReport(*cfg); };
   });

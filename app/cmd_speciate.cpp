@@ -50,8 +50,6 @@ SpeciationSolver ParseSpeciationSolver(const std::string& name) {
 
 struct SpeciateArgs {
   InputFile input;  //!< the argument or --in
-  std::string in_path;
-  std::string in_name = "--in";  //!< how messages name it: "--in" or "input"
   std::string out_path;
   std::string solver_name = "robust";  // parsed by ParseSpeciationSolver
   bool allow_extrapolation = false;
@@ -227,8 +225,8 @@ std::vector<SpeciationRow> Solve(const std::string& file,
 
 int RunSpeciate(const SpeciateArgs& args) {
   const SpeciationSolver solver = ParseSpeciationSolver(args.solver_name);
-  io::CheckPaths({{args.in_name, args.in_path}}, {{"--out", args.out_path}});
-  const io::CsvTable table = io::ReadCsvFile(args.in_path);
+  io::CheckPaths({args.input.Named()}, {{"--out", args.out_path}});
+  const io::CsvTable table = io::ReadCsvFile(args.input.path);
   const std::vector<SpeciationCase> cases = ReadCases(table, args.allow_extrapolation);
   const std::vector<SpeciationRow> results = Solve(table.file, cases, solver);
 
@@ -280,8 +278,6 @@ void AddSpeciateCommand(CLI::App& app, CommandAction& action) {
                 "[W89 App. A]");
   sub->callback([&action, args] {
     FinishInputFile(args->input);
-    args->in_path = args->input.path;
-    args->in_name = args->input.name;
     action = [args] { return RunSpeciate(*args); };
   });
 }
