@@ -10,7 +10,6 @@
 #include <filesystem>
 #include <iostream>
 #include <nlohmann/json.hpp>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -36,22 +35,15 @@ std::string Python() {
 }
 
 // {"keys": {axis key: unit}, "measures": {measure: unit}}: every scenario key ("section.key")
-// and study shortcut (the unit of the key it sets; "split" that of split.fixed) as
+// and study shortcut (batch::StudyShortcutUnitKeys: the unit of the key it sets; "split" that
+// of split.fixed) as
 // docs/scenarios.md and docs/batch.md print them, so the script labels an axis from the
 // registry, never from a copy of it.
 std::string UnitsJson() {
   nlohmann::ordered_json keys = nlohmann::ordered_json::object();
   for (const auto& [key, unit] : scenario::ScenarioKeyUnits()) keys[key] = unit;
-  for (const auto& [name, sets] : batch::StudyShortcuts()) {
-    // `sets` is a dotted key, or a sentence naming the keys (split: split.mode and split.fixed):
-    // the unit of the last key it names.
-    std::istringstream words(sets);
-    std::string word, unit;
-    while (words >> word) {
-      while (!word.empty() && (word.back() == ':' || word.back() == ',')) word.pop_back();
-      if (keys.contains(word)) unit = keys[word].get<std::string>();
-    }
-    if (!unit.empty() && !keys.contains(name)) keys[name] = unit;
+  for (const auto& [name, unit_key] : batch::StudyShortcutUnitKeys()) {
+    if (keys.contains(unit_key) && !keys.contains(name)) keys[name] = keys[unit_key];
   }
   nlohmann::ordered_json measures = nlohmann::ordered_json::object();
   for (const scenario::Measure& m : scenario::Measures()) measures[m.name] = m.unit;

@@ -96,7 +96,8 @@ namespace {
 
 struct Shortcut {
   std::string name;
-  std::string keys;  // for docs
+  std::string keys;      // for docs
+  std::string unit_key;  // the key whose unit an axis of this shortcut carries
   std::function<std::vector<std::pair<std::string, std::string>>(const toml::node&,
                                                                  const std::string&)>
       expand;
@@ -110,8 +111,9 @@ std::vector<std::pair<std::string, std::string>> One(const std::string& key,
 
 const std::vector<Shortcut>& Shortcuts() {
   auto simple = [](std::string name, std::string key) {
-    return Shortcut{
-        name, key, [key](const toml::node& n, const std::string& w) { return One(key, n, w); }};
+    return Shortcut{name, key, key, [key](const toml::node& n, const std::string& w) {
+                      return One(key, n, w);
+                    }};
   };
   static const std::vector<Shortcut> list = {
       simple("engine", "run.engine"),
@@ -128,6 +130,7 @@ const std::vector<Shortcut>& Shortcuts() {
       Shortcut{"split",
                "split.mode and split.fixed: a number is a fixed split, \"computed\" the split "
                "calculator",
+               "split.fixed",
                [](const toml::node& n,
                   const std::string& w) -> std::vector<std::pair<std::string, std::string>> {
                  if (n.is_string()) return {{"split.mode", TomlText(n, w)}};
@@ -221,6 +224,12 @@ void Apply(scenario::Scenario& s, const std::vector<Setting>& settings) {
 std::vector<std::pair<std::string, std::string>> StudyShortcuts() {
   std::vector<std::pair<std::string, std::string>> out;
   for (const detail::Shortcut& s : detail::Shortcuts()) out.emplace_back(s.name, s.keys);
+  return out;
+}
+
+std::vector<std::pair<std::string, std::string>> StudyShortcutUnitKeys() {
+  std::vector<std::pair<std::string, std::string>> out;
+  for (const detail::Shortcut& s : detail::Shortcuts()) out.emplace_back(s.name, s.unit_key);
   return out;
 }
 

@@ -17,6 +17,10 @@ namespace pmbc::batch {
 //! Shortcut names for axes and case settings, with the keys they set (for docs and errors).
 std::vector<std::pair<std::string, std::string>> StudyShortcuts();
 
+//! Each shortcut with the scenario key ("section.key") whose unit labels an axis of it (the
+//! key it sets; split: split.fixed).
+std::vector<std::pair<std::string, std::string>> StudyShortcutUnitKeys();
+
 namespace detail {
 
 //! "source:line:column" of a node.

@@ -17,6 +17,7 @@
 #include "io/input_error.hpp"
 #include "model/random.hpp"
 #include "scenario/measures.hpp"
+#include "scenario/scenario.hpp"
 #include "test_util/test_util.hpp"
 
 namespace pmbc::batch {
@@ -258,6 +259,20 @@ TEST(Study, DocsNameEveryMeasureAndShortcut) {
     EXPECT_TRUE(Contains(doc, "`" + m.name + "`")) << m.name;
   for (const auto& [name, keys] : StudyShortcuts())
     EXPECT_TRUE(Contains(doc, "| `" + name + "` |")) << name;
+}
+
+TEST(Study, EveryShortcutsUnitKeyIsAScenarioKeyItSets) {
+  std::set<std::string> keys;
+  for (const auto& [key, unit] : scenario::ScenarioKeyUnits()) keys.insert(key);
+  const auto shortcuts = StudyShortcuts();
+  const auto unit_keys = StudyShortcutUnitKeys();
+  ASSERT_EQ(unit_keys.size(), shortcuts.size());
+  for (std::size_t i = 0; i < unit_keys.size(); ++i) {
+    EXPECT_EQ(unit_keys[i].first, shortcuts[i].first);
+    EXPECT_TRUE(keys.contains(unit_keys[i].second)) << unit_keys[i].second;
+    // The key is one the shortcut sets, as its docs name them.
+    EXPECT_TRUE(Contains(shortcuts[i].second, unit_keys[i].second)) << unit_keys[i].first;
+  }
 }
 
 }  // namespace
