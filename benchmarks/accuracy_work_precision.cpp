@@ -6,7 +6,8 @@
 //   build/benchmarks/accuracy_work_precision --out-dir benchmarks/results    (a minute or two)
 //
 //   wp_errors.csv   one row per (input, span, method, setting): errors and work counters
-//                   (deterministic: the same bytes on every run and machine build)
+//                   (deterministic: the same bytes on every run and machine build); the
+//                   invariants compared only above the ida engine's atol (work_precision.hpp)
 //   wp_times.csv    the CPU time of each row's replay, timed in a separate loop (not
 //                   reproducible; the minimum over repetitions)
 //   order.csv       Euler's observed order: least-squares slopes of log error on log dt
@@ -224,7 +225,8 @@ void WriteErrors(std::ostream& os, const std::vector<Row>& rows) {
         "final_ph_in,final_ph_mid,final_ph_out,max_invariant_rel,final_invariant_rel,"
         "final_invariant_digits,max_temperature_k,digits_ph_out,newton_iterations,ida_steps,"
         "ida_residual_evals,ida_jacobian_evals,ida_nonlinear_iterations,"
-        "ida_nonlinear_conv_failures,ida_error_test_failures\n";
+        "ida_nonlinear_conv_failures,ida_error_test_failures,invariants_compared,"
+        "final_invariants_compared\n";
   for (const Row& r : rows) {
     const Case& c = *r.c;
     const double dt = r.m.name == "euler" ? c.params.dt_s / r.m.substeps : kNaN;
@@ -250,7 +252,12 @@ void WriteErrors(std::ostream& os, const std::vector<Row>& rows) {
     const model::EngineStats& s = r.s;
     os << s.newton_iterations + s.speciation_iterations << ',' << s.ida_steps << ','
        << s.ida_residual_evals << ',' << s.ida_jacobian_evals << ',' << s.ida_nonlinear_iterations
-       << ',' << s.ida_nonlinear_conv_failures << ',' << s.ida_error_test_failures << '\n';
+       << ',' << s.ida_nonlinear_conv_failures << ',' << s.ida_error_test_failures << ',';
+    if (r.failed) {
+      os << "nan,nan\n";
+    } else {
+      os << e.invariants_compared << ',' << e.final_invariants_compared << '\n';
+    }
   }
 }
 

@@ -22,7 +22,8 @@ std::array<double, 4> Invariants(const MixerState& m) {
 
 ReplayErrors CompareReplays(std::span<const ReplayPass> run,
                             std::span<const ReplayPass> reference,
-                            double dt_s) {
+                            double dt_s,
+                            double atol_mol_per_l) {
   if (run.empty() || reference.empty()) {
     throw std::invalid_argument("CompareReplays: both replays need at least one sample (got " +
                                 std::to_string(run.size()) + " and " +
@@ -32,19 +33,26 @@ ReplayErrors CompareReplays(std::span<const ReplayPass> run,
     throw std::invalid_argument("CompareReplays: sample period " + std::to_string(dt_s) +
                                 " s must be > 0");
   }
+  if (!(atol_mol_per_l >= 0.0)) {
+    throw std::invalid_argument("CompareReplays: absolute tolerance " +
+                                std::to_string(atol_mol_per_l) + " mol/L must be >= 0");
+  }
   const std::size_t n = std::min(run.size(), reference.size());
-  // Each invariant's scale: its largest |value| in the reference, both mixers [mol/L].
-  std::array<double, 4> scale{};
+  // Each component's scale: its largest |value| in the reference over the span [mol/L];
+  // compared only where that is above atol.
+  std::array<std::array<double, 4>, 2> scale{};
   for (std::size_t i = 0; i < n; ++i) {
-    for (const MixerState& m : reference[i].state.mixers) {
-      const auto v = Invariants(m);
-      for (std::size_t q = 0; q < 4; ++q) scale[q] = std::max(scale[q], std::abs(v[q]));
+    for (std::size_t m = 0; m < 2; ++m) {
+      const auto v = Invariants(reference[i].state.mixers[m]);
+      for (std::size_t q = 0; q < 4; ++q) scale[m][q] = std::max(scale[m][q], std::abs(v[q]));
     }
   }
-  for (double& s : scale) s = std::max(s, std::numeric_limits<double>::min());
 
   ReplayErrors e;
   e.passes = n;
+  for (const auto& mixer : scale) {
+    for (double s : mixer) e.invariants_compared += s > atol_mol_per_l ? 1 : 0;
+  }
   std::array<double, 3> sum_sq{};
   std::array<int, 3> counted{};
   for (std::size_t i = 0; i < n; ++i) {
@@ -69,7 +77,11 @@ ReplayErrors CompareReplays(std::span<const ReplayPass> run,
     for (std::size_t m = 0; m < 2; ++m) {
       const auto x = Invariants(run[i].state.mixers[m]);
       const auto y = Invariants(reference[i].state.mixers[m]);
-      for (std::size_t q = 0; q < 4; ++q) inv = std::max(inv, std::abs(x[q] - y[q]) / scale[q]);
+      for (std::size_t q = 0; q < 4; ++q) {
+        if (scale[m][q] > atol_mol_per_l) {
+          inv = std::max(inv, std::abs(x[q] - y[q]) / scale[m][q]);
+        }
+      }
       e.max_temperature_k = std::max(e.max_temperature_k,
                                      std::abs(run[i].state.mixers[m].temperature_k -
                                               reference[i].state.mixers[m].temperature_k));
@@ -82,19 +94,22 @@ ReplayErrors CompareReplays(std::span<const ReplayPass> run,
                                  : std::numeric_limits<double>::quiet_NaN();
     e.final_abs_ph[k] = std::abs(run[n - 1].values.ph[k] - reference[n - 1].values.ph[k]);
   }
-  // scd = -log10 max_q |y_q - y_ref,q| / |y_ref,q| at the end point (Bari test set); an
-  // invariant whose reference is 0 is compared with its scale instead.
+  // scd = -log10 max_q |y_q - y_ref,q| / |y_ref,q| at the end point over the components with
+  // |y_ref,q| > atol (Mazzia and Magherini, Test Set for IVP Solvers, Bari).
   double worst = 0.0;
   for (std::size_t m = 0; m < 2; ++m) {
     const auto x = Invariants(run[n - 1].state.mixers[m]);
     const auto y = Invariants(reference[n - 1].state.mixers[m]);
     for (std::size_t q = 0; q < 4; ++q) {
-      const double denom = std::abs(y[q]) > 0.0 ? std::abs(y[q]) : scale[q];
-      worst = std::max(worst, std::abs(x[q] - y[q]) / denom);
+      if (!(std::abs(y[q]) > atol_mol_per_l)) continue;
+      ++e.final_invariants_compared;
+      worst = std::max(worst, std::abs(x[q] - y[q]) / std::abs(y[q]));
     }
   }
-  e.final_invariant_digits =
-      worst > 0.0 ? -std::log10(worst) : std::numeric_limits<double>::infinity();
+  e.final_invariant_digits = e.final_invariants_compared == 0
+                                 ? std::numeric_limits<double>::quiet_NaN()
+                             : worst > 0.0 ? -std::log10(worst)
+                                           : std::numeric_limits<double>::infinity();
   return e;
 }
 

@@ -7,6 +7,12 @@
 // each point over the samples (SciMLBenchmarks' work-precision diagrams plot such norms against
 // CPU time), the error at the final time, and significant correct digits, -log10 of an error
 // (the Bari test set's scd, there of the relative error at the end point).
+//
+// The invariants are compared only where they are above the integrator's absolute tolerance
+// (atol, IdaOptions::atol_concentration, 1e-12 mol/L): below it no integrator is asked to
+// resolve a component, and its relative error is noise. Without that rule the step loop's salt,
+// washed out to ~4e-16 mol/L after the influent's salt is clipped to zero at 400 s, set the
+// invariants' error of any span after 410 s (issue 21).
 #pragma once
 
 #include <array>
@@ -15,14 +21,18 @@
 #include <span>
 #include <vector>
 
+#include "model/ida_options.hpp"
 #include "model/mixer.hpp"
 #include "model/replay.hpp"
 
 namespace pmbc::model {
 
 //! Errors of one replay against a reference replay of the same inputs. pH errors are
-//! absolute [pH]; the invariants' errors are each invariant's |difference| over its largest
-//! |value| in the reference, both mixers, worst invariant [-].
+//! absolute [pH]. The invariants' errors: the components are the four invariants of each
+//! mixer (8); each component's |difference| over its scale, the largest |value| of that
+//! component in the reference over the samples compared, counted only where that scale is
+//! above atol (a component the span never lifts above atol is not compared); worst
+//! component [-].
 struct ReplayErrors {
   std::size_t passes = 0;              //!< samples compared [-]
   std::array<double, 3> max_abs_ph{};  //!< influent, midpoint, effluent [pH]
@@ -30,21 +40,27 @@ struct ReplayErrors {
   double max_abs_ph_out_time_s =
       0.0;  //!< time (end of the sample) of the largest effluent error [s]
   std::array<double, 3> final_abs_ph{};  //!< at the last sample [pH]
-  double max_invariant_rel = 0.0;        //!< max over samples, mixers and invariants [-]
+  double max_invariant_rel = 0.0;        //!< max over samples and compared components [-]
   double final_invariant_rel = 0.0;      //!< at the last sample [-]
+  int invariants_compared = 0;           //!< components whose scale is above atol, of 8 [-]
   double max_temperature_k = 0.0;        //!< max |T - T_ref| over samples and mixers [K]
-  //! scd: -log10 of the largest relative error of any invariant of either mixer at the last
-  //! sample, each relative to its own reference value (Bari test set) [-]; inf when exact.
+  //! scd, the Bari test set's significant correct digits (F. Mazzia, C. Magherini, Test Set
+  //! for Initial Value Problem Solvers, Release 2.4, University of Bari, 2008): -log10 of the
+  //! max norm of the relative error at the last sample, |y - y_ref| / |y_ref|, over the
+  //! components whose reference there is above atol [-]; inf when exact, NaN when none is.
   double final_invariant_digits = 0.0;
-  int nonfinite_ph = 0;  //!< samples whose pH is not finite (excluded) [-]
+  int final_invariants_compared = 0;  //!< components in the scd, of 8 [-]
+  int nonfinite_ph = 0;               //!< samples whose pH is not finite (excluded) [-]
 };
 
 //! Compares `run` with `reference` sample by sample (the first n = min of both sizes);
-//! sample i ends at (i + 1) dt_s. Throws std::invalid_argument when either is empty or
-//! dt_s <= 0.
+//! sample i ends at (i + 1) dt_s; invariants at or below `atol_mol_per_l` in the reference
+//! are not compared (the default: the ida engine's absolute tolerance on them). Throws
+//! std::invalid_argument when either is empty, dt_s <= 0 or atol_mol_per_l < 0.
 ReplayErrors CompareReplays(std::span<const ReplayPass> run,
                             std::span<const ReplayPass> reference,
-                            double dt_s);
+                            double dt_s,
+                            double atol_mol_per_l = IdaOptions{}.atol_concentration);
 
 //! The open-loop base-flow staircase across the steep region of the titration curve: the
 //! regulatory influent (0.05, 0.0055, 0.005 mol/L, 5000 cal/mol, 2 L/min, 298 K, no drift)

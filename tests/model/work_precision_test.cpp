@@ -56,37 +56,56 @@ Inputs StepLoopWindow() {
           exact.passes.back().state};
 }
 
-double EulerOrder(const Inputs& c) {
+// Euler's observed order on the invariants above atol, and how many of the 8 were compared.
+struct Order {
+  double slope = 0.0;
+  int compared = 0;
+};
+
+Order EulerOrder(const Inputs& c) {
   const ReplayResult exact = Replay(c.inputs, EngineKind::kExact, {}, c.initial);
   std::vector<double> dt, err;
+  Order o;
   for (int n : {10, 100, 1000}) {  // dt 2e-2, 2e-3, 2e-4 s
     const ReplayResult r = Replay(c.inputs, EngineKind::kThesis, {}, c.initial, EulerSubsteps(n));
+    const ReplayErrors e = CompareReplays(r.passes, exact.passes, 0.2);
     dt.push_back(0.2 / n);
-    err.push_back(CompareReplays(r.passes, exact.passes, 0.2).max_invariant_rel);
+    err.push_back(e.max_invariant_rel);
+    o.compared = e.invariants_compared;
   }
-  return LogLogSlope(dt, err);
+  o.slope = LogLogSlope(dt, err);
+  return o;
 }
 
 TEST(WorkPrecision, EulerInvariantErrorIsFirstOrderOnTheStaircase) {
-  const double slope = EulerOrder(StaircaseCase());
-  EXPECT_GE(slope, kOrderLow);
-  EXPECT_LE(slope, kOrderHigh);
+  const Order o = EulerOrder(StaircaseCase());
+  EXPECT_EQ(o.compared, 8);  // the staircase's influent carries salt throughout
+  EXPECT_GE(o.slope, kOrderLow);
+  EXPECT_LE(o.slope, kOrderHigh);
 }
 
 TEST(WorkPrecision, EulerInvariantErrorIsFirstOrderOnTheStepLoopWindow) {
-  const double slope = EulerOrder(StepLoopWindow());
-  EXPECT_GE(slope, kOrderLow);
-  EXPECT_LE(slope, kOrderHigh);
+  // The influent's salt is clipped to zero from 400 s: by 414 s both mixers' salt is washed
+  // out below 1e-15 mol/L, under atol, and not compared; the order is that of the other 6.
+  const Order o = EulerOrder(StepLoopWindow());
+  EXPECT_EQ(o.compared, 6);
+  EXPECT_GE(o.slope, kOrderLow);
+  EXPECT_LE(o.slope, kOrderHigh);
 }
 
 // IDA's max effluent-pH error falls with rtol, with the pH in and out of the error test, by at
-// least a factor 3 per two decades (docs/engines.md 5.4 measures 4 to 10 per decade).
+// least a factor 3 per two decades (docs/engines.md 5.4 measures 4 to 10 per decade); its
+// invariants' error (above atol) by at least 10 per two decades: measured 29 to 109. Compared
+// on every invariant (the window's salt, below atol, included) it fell 3.4 from rtol 1e-4 to
+// 1e-6 on the window, the flat error of issue 21.
 TEST(WorkPrecision, IdaErrorFallsWithRtolWithThePhInAndOutOfTheErrorTest) {
   constexpr double kMinFallPerTwoDecades = 3.0;
+  constexpr double kMinInvariantFallPerTwoDecades = 10.0;
   for (const Inputs& c : {StaircaseCase(), StepLoopWindow()}) {
     const ReplayResult exact = Replay(c.inputs, EngineKind::kExact, {}, c.initial);
     for (bool ph_in : {true, false}) {
       double previous = std::numeric_limits<double>::infinity();
+      double previous_invariants = std::numeric_limits<double>::infinity();
       for (double rtol : {1e-4, 1e-6, 1e-8}) {
         EngineOptions o;
         o.ida.rtol = rtol;
@@ -97,6 +116,9 @@ TEST(WorkPrecision, IdaErrorFallsWithRtolWithThePhInAndOutOfTheErrorTest) {
             << "rtol " << rtol << (ph_in ? " pH in" : " pH out");
         EXPECT_GT(e.max_abs_ph[2], 0.0);
         previous = e.max_abs_ph[2];
+        EXPECT_LT(e.max_invariant_rel * kMinInvariantFallPerTwoDecades, previous_invariants)
+            << "rtol " << rtol << (ph_in ? " pH in" : " pH out");
+        previous_invariants = e.max_invariant_rel;
       }
     }
   }
@@ -137,6 +159,39 @@ TEST(CompareReplays, MeasuresAKnownOffset) {
   EXPECT_EQ(e.max_abs_ph[0], 0.0);
   EXPECT_THROW((void)CompareReplays({}, ref, 0.2), std::invalid_argument);
   EXPECT_THROW((void)CompareReplays(run, ref, 0.0), std::invalid_argument);
+}
+
+// The step window's case in miniature: mixer 2's salt washed out to 4e-16 mol/L, far below
+// atol (1e-12), carries a 10 % relative error; the base a 1e-6 one. Above atol only the base
+// counts (max error and scd); with atol 0 the salt sets both, as it did before issue 21.
+TEST(CompareReplays, ComponentsThatStayAtOrBelowAtolAreNotCompared) {
+  std::vector<ReplayPass> ref(3), run(3);
+  for (std::size_t i = 0; i < 3; ++i) {
+    ref[i].values.ph = {2.0, 4.0, 7.0};
+    ref[i].state.mixers[0].composition = {
+        .weak_acid = 0.05, .strong_acid = 0.01, .salt = 0.005, .base = 0.04};
+    ref[i].state.mixers[1].composition = {
+        .weak_acid = 0.04, .strong_acid = 0.008, .salt = 4e-16, .base = 0.05};
+    run[i] = ref[i];
+    run[i].state.mixers[1].composition.salt = 4e-16 * 1.1;
+  }
+  run[2].state.mixers[1].composition.base = 0.05 * (1.0 + 1e-6);
+  const ReplayErrors e = CompareReplays(run, ref, 0.2);
+  EXPECT_EQ(e.invariants_compared, 7);
+  EXPECT_EQ(e.final_invariants_compared, 7);
+  EXPECT_NEAR(e.max_invariant_rel, 1e-6, 1e-15);
+  EXPECT_NEAR(e.final_invariant_rel, 1e-6, 1e-15);
+  EXPECT_NEAR(e.final_invariant_digits, 6.0, 1e-6);
+  const ReplayErrors all = CompareReplays(run, ref, 0.2, 0.0);
+  EXPECT_EQ(all.invariants_compared, 8);
+  EXPECT_NEAR(all.max_invariant_rel, 0.1, 1e-12);
+  EXPECT_NEAR(all.final_invariant_digits, 1.0, 1e-9);
+  // A negative atol is refused; with nothing above atol there is no scd (NaN).
+  EXPECT_THROW((void)CompareReplays(run, ref, 0.2, -1.0), std::invalid_argument);
+  const ReplayErrors none = CompareReplays(run, ref, 0.2, 1.0);
+  EXPECT_EQ(none.invariants_compared, 0);
+  EXPECT_EQ(none.max_invariant_rel, 0.0);
+  EXPECT_TRUE(std::isnan(none.final_invariant_digits));
 }
 
 TEST(LogLogSlope, RecoversThePowerOfAnExactPowerLaw) {
