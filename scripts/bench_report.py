@@ -265,7 +265,7 @@ def build(a):
         ax.grid(True, which="major", alpha=0.3)
     ref = [(d, 1e-3 * d / 2e-3) for d in (1e-7, 0.2)]
     axes[0].loglog([r[0] for r in ref], [r[1] for r in ref], "k:", lw=0.8, label="slope 1")
-    axes[0].set_ylabel("max invariant error (relative to its largest value)")
+    axes[0].set_ylabel("max invariant error (each over its largest value; above atol)")
     axes[1].set_ylabel("max |pH_out - pH_out,exact|")
     axes[0].set_title("the invariants (shaded: the range of the order fit)", fontsize=9)
     axes[1].set_title("the effluent pH", fontsize=9)
@@ -398,6 +398,24 @@ def build(a):
       "its error test. The CPU time is that of a separate loop of engine steps that measures no error "
       "(minimum over repetitions, repeated to at least 0.3 s in all).\n".replace("e-0", "e-"))
     w(f"![work-precision diagram]({img_rel}/work_precision.png)\n")
+    w("**The invariants' error, and what changed (issue 21).** The components are the four reaction "
+      "invariants of each mixer (8). Each one's error is its |difference| from the exact engine over its "
+      "scale, its largest |value| in the reference over the span, and a component is compared only where "
+      "that scale is above atol, 1e-12 mol/L, the ida engine's absolute tolerance on the invariants "
+      "(`model::CompareReplays`): below atol no integrator is asked to resolve a component, and its "
+      "relative error is noise. scd, the significant correct digits, follows the Bari test set (F. Mazzia, "
+      "C. Magherini, *Test Set for Initial Value Problem Solvers*, Release 2.4, University of Bari, 2008): "
+      "-log10 of the max norm of the relative error |y - y_ref| / |y_ref| at the final sample, over the "
+      "components whose reference there is above atol. Before, every invariant was compared: in the "
+      "step loop's 414-424 s window the salt, washed out to about 4e-16 mol/L after the influent's salt is "
+      "clipped to zero at 400 s, four decades below atol, set both figures (RESULTS.md of commit 39af333: "
+      "IDA's max invariant error a flat 0.107 from rtol 1e-3 to 1e-5, its scd negative, -1.21 at rtol "
+      "1e-3, and that window's Euler/IDA crossover at 1.1e-4 on the invariants), and Euler's order on "
+      "that window was the salt's. The window now compares 6 of the 8 (the salt of both mixers is "
+      "excluded), and IDA's error falls with rtol there as elsewhere. Comparing only where the reference "
+      "is above atol *at each sample* was tried and rejected: the salt of mixer 2 passes through 1e-11 "
+      "mol/L near 410 s in the full step loop, where any integrator's relative error on it is of order 1 "
+      "(IDA at rtol 1e-3: 0.90), again a component at the level of atol setting the figure.\n")
 
     w("### 3.1 Work at matched errors, and the crossover\n")
     w("CPU time to reach an error, log-interpolated between the two measured settings that bracket it "
@@ -433,11 +451,22 @@ def build(a):
 
     for case in CASES:
         w(f"\n### 3.{CASES.index(case) + 2} {CASE_TITLES[case]}\n")
+        compared = sorted({e.get("invariants_compared") for e in errors
+                           if (e["input"], e["span"]) == case and e["failed"] == "0"} - {None, "", "nan"})
+        scd_compared = sorted({e.get("final_invariants_compared") for e in errors
+                               if (e["input"], e["span"]) == case and e["failed"] == "0"} - {None, "", "nan"})
+        note = ""
+        if compared and scd_compared:
+            note = (f" Components compared: {'/'.join(compared)} of 8 in the invariants' error, "
+                    f"{'/'.join(scd_compared)} of 8 in the scd" +
+                    (" (the others stay at or below atol over the span)"
+                     if compared != ["8"] or scd_compared != ["8"] else "") + ".")
         w("Errors against the exact engine: max and RMS over the samples of |pH - pH_exact| at the influent, "
-          "midpoint and effluent; the effluent's at the final sample; the invariants' max error (each over "
-          "its largest value, both mixers, worst invariant); scd, the significant correct digits of the "
-          "invariants at the final sample (Bari test set: -log10 of the largest relative error); at: the "
-          "time of the largest effluent error; CPU: plant only; x exact: over the exact engine's time.\n")
+          "midpoint and effluent; the effluent's at the final sample; the invariants' max error (each "
+          "component over its largest value in the span, only components above atol, worst component); scd, "
+          "the significant correct digits of the invariants at the final sample (Bari test set: -log10 of the "
+          "max relative error over the components above atol); at: the time of the largest effluent error; "
+          "CPU: plant only; x exact: over the exact engine's time." + note + "\n")
         hdr = ["method", "setting", "max in", "max mid", "max out", "at [s]", "RMS in", "RMS mid", "RMS out",
                "final out", "invariants", "scd", "CPU [ms]", "x exact"]
         trs = []
@@ -665,7 +694,8 @@ def build(a):
       "build/benchmarks/bm_equilibrium; build/benchmarks/bm_estimator; build/benchmarks/bm_closed_loop  # section 6\n"
       "/usr/bin/python3 scripts/bench_report.py --results DIR --img benchmarks/img --out RESULTS.md\n```\n")
     w("The short version of sections 3 and 4 runs in the test suite (`tests/model/work_precision_test.cpp`): "
-      "Euler's invariant-error slope within [0.9, 1.1] and IDA's error falling with rtol, on a shorter "
+      "Euler's invariant-error slope (the invariants above atol) within [0.9, 1.1] and IDA's error "
+      "falling with rtol, on a shorter "
       "staircase and the step loop's window; it asserts orders of accuracy, never times.\n")
     return "\n".join(md)
 
