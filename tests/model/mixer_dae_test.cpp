@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <iostream>
 #include <limits>
 #include <string>
 #include <vector>
@@ -285,6 +286,52 @@ TEST(MixerDae, SecondDerivativesOfTheBalancesAreExact) {
   }
   for (std::size_t i = dae.differential_size(); i < dae.size(); ++i) {
     EXPECT_TRUE(std::isfinite(ypp[i])) << i;
+  }
+}
+
+TEST(MixerDae, SecondDerivativesOfTheAlgebraicUnknownsAreTheSlopeOfTheirSlopes) {
+  // y''_a (a forward difference of y'_a over dt_fd = 2e-5 s, the engine's 1e-4 of the sample)
+  // against the one-sided second-order difference (-3 y'_a(0) + 4 y'_a(h) - y'_a(2h)) / (2h)
+  // of y'_a (AlgebraicSlopes, checked above) at consistent states along the exact trajectory,
+  // h = 1e-4 s: its truncation ~h^2 y'''' ~ 1e-7 of y'' (tau ~ 0.4 s), rounding ~1e-9. The
+  // forward difference is first order, ~dt_fd y''' / 2: measured 1.4e-5 to 8.6e-5 of y'' in
+  // the pH forms, 1e-6 at most in x-delta. The bound, 3e-4 of each |y''| (+1e-12 for the
+  // influent's, 0: its inputs are constant), breaks for a wrong formula.
+  constexpr double kRelTol = 3e-4;
+  constexpr double kAbsTol = 1e-12;
+  constexpr double kDtFd = 2e-5;
+  constexpr double kH = 1e-4;
+  PlantParams p;
+  p.blender = true;
+  for (IdaFormulation f : kFormulations) {
+    MixerDae dae(p, f, IdaAlgebra::kInDae);
+    const MixerInputs in = SomeInputs();
+    dae.SetInputs(in);
+    PlantParams step = p;
+    step.dt_s = kH;
+    std::array<PlantState, 3> s{WideState(), {}, {}};
+    for (std::size_t k = 1; k < 3; ++k) {
+      s[k] = s[k - 1];
+      ExactMixerStep(s[k], in, step);
+    }
+    std::array<std::vector<double>, 3> yp;
+    for (std::size_t k = 0; k < 3; ++k) {
+      const std::vector<double> y = ConsistentState(dae, s[k]);
+      yp[k].assign(dae.size(), 0.0);
+      dae.DifferentialSlopes(y, yp[k]);
+      ASSERT_EQ(dae.AlgebraicSlopes(y, yp[k]), 0) << ToString(f);
+    }
+    const std::vector<double> y0 = ConsistentState(dae, s[0]);
+    std::vector<double> ypp(dae.size(), 0.0);
+    ASSERT_EQ(dae.SecondDerivatives(y0, yp[0], ypp, kDtFd), 0) << ToString(f);
+    double worst = 0.0;
+    for (std::size_t i = dae.differential_size(); i < dae.size(); ++i) {
+      const double fd = (-3.0 * yp[0][i] + 4.0 * yp[1][i] - yp[2][i]) / (2.0 * kH);
+      if (fd != 0.0) worst = std::max(worst, std::abs(ypp[i] - fd) / std::abs(fd));
+      EXPECT_NEAR(ypp[i], fd, kRelTol * std::abs(fd) + kAbsTol)
+          << ToString(f) << " component " << i;
+    }
+    std::cout << ToString(f) << ": max |y''_a - fd| / |fd| = " << worst << "\n";
   }
 }
 
