@@ -314,17 +314,34 @@ TEST(IdaEngine, EveryLinearSolverAndVectorBuildGivesTheSameReplay) {
 
 TEST(IdaEngine, TheAblationSolvesThePhAfterAnOdeInIda) {
   // IDA on the balances alone, SolveSpeciation afterwards: no algebraic components, the
-  // speciation counted; close to the exact engine over the first 400 samples.
+  // speciation counted; over the whole step replay at rtol 1e-7 (pinned: the bound is that
+  // rtol's), as accurate as the DAE with the pH out of the error test (docs/engines.md 5.4).
+  // Measured: max |dpH| influent 0 (its pH is solved from the same composition), midpoint
+  // 2.3e-6, effluent 2.5e-3 (at 292.2 s); the bounds are twice those.
+  constexpr double kMaxPhIn = 1e-12;  // [pH]
+  constexpr double kMaxPhMid = 5e-6;  // [pH]
+  constexpr double kMaxPhOut = 5e-3;  // [pH]
   IdaOptions o;
+  o.rtol = 1e-7;
   o.algebra = IdaAlgebra::kAfterwards;
   EngineOptions eo;
   eo.ida = o;
-  const std::vector<MixerInputs> in(StepInputs().begin(), StepInputs().begin() + 400);
-  const ReplayResult r = Replay(in, EngineKind::kIda, PlantParams{}, ListingInitialState(), eo);
+  const ReplayResult r =
+      Replay(StepInputs(), EngineKind::kIda, PlantParams{}, ListingInitialState(), eo);
+  const ReplayResult& ex = ExactReplay();
+  ASSERT_EQ(r.passes.size(), ex.passes.size());
   EXPECT_GT(r.stats.speciation_iterations, 0);
-  for (std::size_t i = 0; i < in.size(); ++i) {
-    EXPECT_NEAR(r.passes[i].values.ph[2], ExactReplay().passes[i].values.ph[2], 1e-2) << i;
+  std::array<double, 3> worst{};
+  for (std::size_t i = 0; i < r.passes.size(); ++i) {
+    for (std::size_t k = 0; k < 3; ++k) {
+      worst[k] = std::max(worst[k], std::abs(r.passes[i].values.ph[k] - ex.passes[i].values.ph[k]));
+    }
   }
+  std::cout << "ODE ablation, rtol 1e-7: max |dpH| influent " << worst[0] << ", midpoint "
+            << worst[1] << ", effluent " << worst[2] << "\n";
+  EXPECT_LE(worst[0], kMaxPhIn);
+  EXPECT_LE(worst[1], kMaxPhMid);
+  EXPECT_LE(worst[2], kMaxPhOut);
 }
 
 TEST(IdaOptions, DefaultsAreValidAndBadValuesAreNamed) {
