@@ -9,6 +9,7 @@
 
 #include "control/closed_loop.hpp"
 #include "estimation/estimator_ceres.hpp"
+#include "estimation/estimator_step.hpp"
 #include "estimation/estimator_thesis.hpp"
 #include "model/random.hpp"
 
@@ -44,8 +45,29 @@ void BM_AdaptPar(benchmark::State& state) {
 }
 BENCHMARK(BM_AdaptPar);
 
+// The controller's per-step fit (EstimateStep: TinySolver, Estimate as its fallback).
 // range(0): 0 inverted residual, 1 pH residual; range(1): 1 with covariance.
 void BM_CeresFit(benchmark::State& state) {
+  const EstimationData d = OperatingPoint();
+  EstimatorOptions o;
+  o.residual = state.range(0) == 0 ? ResidualKind::kInvertedEquilibrium : ResidualKind::kPh;
+  o.compute_covariance = state.range(1) == 1;
+  int iterations = 0;
+  pmbc::estimation::StepFallback fallback = pmbc::estimation::StepFallback::kNone;
+  for (auto _ : state) {
+    const auto r = pmbc::estimation::EstimateStep(d, o, kPrevious, &fallback);
+    iterations = r.iterations;
+    benchmark::DoNotOptimize(r.acid.af);
+  }
+  state.counters["iterations"] = iterations;
+  state.counters["fallback"] = fallback == pmbc::estimation::StepFallback::kNone ? 0 : 1;
+  state.SetLabel(std::string(o.residual == ResidualKind::kPh ? "ph" : "inverted") +
+                 (o.compute_covariance ? ", with covariance" : ", no covariance"));
+}
+BENCHMARK(BM_CeresFit)->ArgsProduct({{0, 1}, {0, 1}});
+
+// The full ceres::Problem (Estimate: offline fits, losses, covariances), the same data.
+void BM_CeresFitFullProblem(benchmark::State& state) {
   const EstimationData d = OperatingPoint();
   EstimatorOptions o;
   o.residual = state.range(0) == 0 ? ResidualKind::kInvertedEquilibrium : ResidualKind::kPh;
@@ -60,7 +82,7 @@ void BM_CeresFit(benchmark::State& state) {
   state.SetLabel(std::string(o.residual == ResidualKind::kPh ? "ph" : "inverted") +
                  (o.compute_covariance ? ", with covariance" : ", no covariance"));
 }
-BENCHMARK(BM_CeresFit)->ArgsProduct({{0, 1}, {0, 1}});
+BENCHMARK(BM_CeresFitFullProblem)->ArgsProduct({{0, 1}, {0, 1}});
 
 // The covariance alone (EstimateCovariance builds the three-block problem, then the rank
 // test and Ceres Covariance with DENSE_SVD).

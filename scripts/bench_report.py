@@ -553,13 +553,20 @@ def build(a):
 
     adapt = get(bm_est, "BM_AdaptPar")
     ceres = {k: get(bm_est, f"BM_CeresFit/{k}") for k in ("0/0", "0/1", "1/0", "1/1")}
+    # The full ceres::Problem (Estimate, offline fits) beside the controller's per-step path.
+    ceres_full = {k: bm_est.get(f"BM_CeresFitFullProblem/{k}") for k in ("0/0", "0/1", "1/0", "1/1")}
     cl_est = {k: get(bm_est, f"BM_ClosedLoopStep/{k}") for k in range(3)}
     w("\n**One estimation** (the readings at t = 84.2 s of the seed-747 step run, `bm_estimator.cpp`)\n\n")
     w(table(["estimator", "CPU [us]", "iterations", "x AdaptPar"], [
         ["AdaptPar (thesis)", f"{to_seconds(adapt) * 1e6:.3g}", f"{adapt.get('newton_iterations', 0):.0f}", "1"]] + [
-        [f"Ceres, {'inverted' if k[0] == '0' else 'pH'} residual{', with covariance' if k[2] == '1' else ''}",
+        [f"Ceres per step (TinySolver), {'inverted' if k[0] == '0' else 'pH'} residual"
+         f"{', with covariance' if k[2] == '1' else ''}",
+         f"{to_seconds(b) * 1e6:.3g}", f"{b.get('iterations', b.get('ceres_iterations', 0)):.0f}",
+         fmt(to_seconds(b) / to_seconds(adapt), 3)] for k, b in ceres.items()] + [
+        [f"Ceres full problem (Estimate), {'inverted' if k[0] == '0' else 'pH'} residual"
+         f"{', with covariance' if k[2] == '1' else ''}",
          f"{to_seconds(b) * 1e6:.3g}", f"{b.get('ceres_iterations', 0):.0f}",
-         fmt(to_seconds(b) / to_seconds(adapt), 3)] for k, b in ceres.items()]))
+         fmt(to_seconds(b) / to_seconds(adapt), 3)] for k, b in ceres_full.items() if b]))
     eng = {k: get(bm_cl, f"BM_ClosedLoopStepEngine/{k}") for k in range(3)}
     w("\n**One 1800 s closed loop** (step scenario, base-case controller, seed 747, no I/O)\n\n")
     w(table(["closed loop", "CPU [ms]", "IAE"], [

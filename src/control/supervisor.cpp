@@ -4,6 +4,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "estimation/estimator_step.hpp"
+
 namespace pmbc::control {
 namespace {
 
@@ -150,8 +152,9 @@ ControllerStep Supervisor::Step(double time_s,
                   : r.exgrt_clamped ? estimation::EstimationStatus::kOnBound
                                     : estimation::EstimationStatus::kConverged);
     } else {
-      // The current model is the fallback start (and the start of StartKind::kGiven).
-      const estimation::EstimationResult r = estimation::Estimate(data, o_.ceres, acid_);
+      // The current model is the fallback start (and the start of StartKind::kGiven). The
+      // per-step path: TinySolver, Estimate's answer (docs/estimation.md section 5).
+      const estimation::EstimationResult r = estimation::EstimateStep(data, o_.ceres, acid_);
       fits_.Count(r.status);
       if (r.usable()) {
         acid_ = r.acid;

@@ -5,6 +5,7 @@ pmbc_add_library(estimation
   estimator_covariance.cpp
   estimator_monte_carlo.cpp
   estimator_replay.cpp
+  estimator_step.cpp
   estimator_study.cpp
   estimator_study_summary.cpp
   estimator_thesis.cpp

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "estimation/estimator_step.hpp"
 #include "estimation/estimator_thesis.hpp"
 
 namespace pmbc::estimation {
@@ -44,7 +45,17 @@ BatchOutcome FitGroup(const ReadingGroup& g, const BatchFitOptions& s) {
     out.fit_status = !r.converged ? "failed" : r.exgrt_clamped ? "on_bound" : "converged";
     usable = r.converged;
   } else {
-    const EstimationResult r = EstimateObservations(obs, s.ceres, g.start);
+    // A run CSV's pass alone is fitted as the controller fitted it (EstimateStep, with the
+    // readings' weights); any other group by the batch regression. With a pass's three
+    // readings the two are the same fit: Estimate's, or TinySolver's inside the box.
+    EstimationResult r;
+    if (g.run_data && obs.size() == kNumPoints) {
+      EstimatorOptions step = s.ceres;
+      for (std::size_t k = 0; k < kNumPoints; ++k) step.weights[k] = obs[k].weight;
+      r = EstimateStep(*g.run_data, step, g.start);
+    } else {
+      r = EstimateObservations(obs, s.ceres, g.start);
+    }
     out.acid = r.acid;
     out.iterations = r.iterations;
     out.temperature_k = r.temperature_k;

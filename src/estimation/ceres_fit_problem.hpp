@@ -130,4 +130,13 @@ void Build(FitProblem& f, const Prepared& p, const EstimatorOptions& o, const Bo
 //! not usable).
 std::array<double, 2> StartFrom(const FictitiousAcid& a, double temperature_k, const Box& box);
 
+//! The start of a fit in (log10 Af, pKa_f), inside the box: the closed form when
+//! o.start asks for it and it exists (`closed_form` says so), else StartFrom(given_start).
+//! Estimate and EstimateStep start from it. (Defined in estimator_ceres.cpp.)
+std::array<double, 2> InitialPoint(const Prepared& p,
+                                   const EstimatorOptions& o,
+                                   const FictitiousAcid& given_start,
+                                   const Box& box,
+                                   bool* closed_form);
+
 }  // namespace pmbc::estimation::detail

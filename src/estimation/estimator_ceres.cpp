@@ -79,6 +79,25 @@ std::optional<LinearStart> SolveLinearStart(const Prepared& p) {
 
 }  // namespace
 
+std::array<double, 2> detail::InitialPoint(const Prepared& p,
+                                           const EstimatorOptions& o,
+                                           const FictitiousAcid& given_start,
+                                           const Box& box,
+                                           bool* closed_form) {
+  std::array<double, 2> x = StartFrom(given_start, p.temperature_k, box);
+  *closed_form = false;
+  if (o.start == StartKind::kClosedForm) {
+    if (const std::optional<LinearStart> s = SolveLinearStart(p)) {
+      // E <= 0 or Af <= 0 has no logarithm: that coordinate goes to its lower bound.
+      x[0] = s->af > 0.0 ? std::log10(s->af) : box.lower[0];
+      x[1] = s->exgrt > 0.0 ? std::log10(s->exgrt) : box.lower[1];
+      x = Clamp(x, box);
+      *closed_form = true;
+    }
+  }
+  return x;
+}
+
 std::optional<std::string> Validate(const EstimatorOptions& o) {
   std::ostringstream os;
   double sum = 0.0;
@@ -150,16 +169,7 @@ EstimationResult EstimatePrepared(const Prepared& p,
   const Box box = ToInternal(o.bounds, p.temperature_k);
 
   FitProblem f;
-  f.x = StartFrom(given_start, p.temperature_k, box);
-  if (o.start == StartKind::kClosedForm) {
-    if (const std::optional<LinearStart> s = SolveLinearStart(p)) {
-      // E <= 0 or Af <= 0 has no logarithm: that coordinate goes to its lower bound.
-      f.x[0] = s->af > 0.0 ? std::log10(s->af) : box.lower[0];
-      f.x[1] = s->exgrt > 0.0 ? std::log10(s->exgrt) : box.lower[1];
-      f.x = Clamp(f.x, box);
-      r.closed_form_start = true;
-    }
-  }
+  f.x = detail::InitialPoint(p, o, given_start, box, &r.closed_form_start);
   r.start = ToNatural(f.x, p.temperature_k);
   Build(f, p, o, box);
   // A start the functors refuse would make Ceres fail with an unconditional LOG(ERROR).
