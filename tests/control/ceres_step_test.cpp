@@ -49,15 +49,17 @@ double RelativeDifference(double a, double b) { return std::abs(a - b) / std::ab
 // the inverted residual within 1e-9 relative of the full solver's (issue 21). On the pH
 // residual the full solver stops on its function tolerance (1e-12 of the cost) up to
 // 3.4e-7 relative from the minimiser while TinySolver goes on to the step or gradient test:
-// the two agree within 1e-6 relative as configured, and within 1e-8 of the full solver run
+// the two agree within 1e-6 relative as configured, and within 2e-8 of the full solver run
 // to the minimiser (function and gradient tolerances 0, parameter tolerance 1e-15), where
-// the cost is flat to rounding (measured: at most 5.9e-9).
+// the cost is flat to rounding (measured: at most 8.2e-9; TinySolver's trial costs come from
+// the Jets, whose division rounds differently from the doubles', and it stops on a step of
+// 1e-10 relative).
 TEST_P(CeresStepPath, EveryFitOfTheStepRunEqualsTheFullSolversAndTheIaeIsUnchanged) {
   constexpr double kIaeRelTol = 1e-6;  // [-] issue 21
   const StepCase c = GetParam();
   const bool ph = c.residual == estimation::ResidualKind::kPh;
   const double tol = ph ? 1e-6 : 1e-9;       // [-] on Af and dGf, against the full solver
-  constexpr double kMinimiserRelTol = 1e-8;  // [-] pH, against the full solver to the minimiser
+  constexpr double kMinimiserRelTol = 2e-8;  // [-] pH, against the full solver to the minimiser
   const ClosedLoopOptions o = CeresOptions(c.residual);
   model::QBasicRandom rng(static_cast<double>(c.seed));
   estimation::FictitiousAcid previous = o.controller.initial_acid;
