@@ -22,7 +22,7 @@ namespace pmbc::control {
 //! Which estimator re-parameterizes the fictitious acid when the trigger fires.
 enum class EstimatorKind {
   kThesis,  //!< AdaptPar as printed; its result is used as the listing uses it [PMBC.BAS]
-  kCeres,   //!< estimation::Estimate; only kConverged fits replace the model
+  kCeres,   //!< estimation::EstimateStep; only kConverged fits replace the model
 };
 
 //! The estimators' names, shared with `pmbc estimate --estimator` and with the forms of the
