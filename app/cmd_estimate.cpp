@@ -59,7 +59,7 @@ struct EstimateArgs {
   std::string residual = "ph";
   std::string weights = "0.333333,0.333333,0.333333";
   std::string ph_sd = io::FormatDouble(estimation::kFilteredPhSd);
-  std::string covariance;  // empty: raw for ph, residual-variance for inverted
+  std::string covariance;  // empty: the library's default (propagated)
   std::string start = "closed-form";
   std::string base_concentration = "0.1";
   std::string dilution = "from-base";
@@ -100,11 +100,10 @@ Settings CheckSettings(const EstimateArgs& a) {
   s.ph_sd = FlagNumberAtMost("--ph-sd", a.ph_sd, kMaxPhSd, "pH", "the pH scale's width");
   if (!(s.ph_sd > 0.0)) throw io::InputError("--ph-sd: " + a.ph_sd + " must be > 0 pH");
   s.ceres.ph_sd = s.ph_sd;
-  s.ceres.covariance_scaling = a.covariance.empty()
-                                   ? (s.ceres.residual == estimation::ResidualKind::kPh
-                                          ? estimation::CovarianceScaling::kRaw
-                                          : estimation::CovarianceScaling::kResidualVariance)
-                                   : estimation::ParseCovarianceScaling(a.covariance);
+  if (!a.covariance.empty()) {
+    s.ceres.covariance_scaling =
+        estimation::kCovarianceScalingNames.Parse(a.covariance, "--covariance");
+  }
   s.ceres.start = estimation::kStartNames.Parse(a.start, "--start");
   s.base_concentration = FlagNumberAtMost("--base-concentration",
                                           a.base_concentration,
@@ -301,9 +300,12 @@ void AddEstimateCommand(CLI::App& app, CommandAction& action) {
       ->type_name("NUMBER")
       ->capture_default_str();
   CLI::Option* covariance =
-      sub->add_option("--covariance", args->covariance, "raw or residual-variance")
+      sub->add_option("--covariance",
+                      args->covariance,
+                      "raw, residual-variance, propagated (the readings' sd through the "
+                      "residual) or sandwich (robust)")
           ->type_name("NAME")
-          ->default_str("(raw for ph, residual-variance for inverted)")
+          ->default_str("propagated")
           ->check(CLI::IsMember(estimation::kCovarianceScalingNames.Names()));
   CLI::Option* start =
       sub->add_option("--start",

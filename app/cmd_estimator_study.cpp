@@ -73,6 +73,8 @@ struct StudyArgs {
   std::string replicates = "2000", seed = "1", noise = "rhinehart", readings = "filtered";
   std::string meter_sd = io::FormatDouble(model::kPhMeterSd), fit_sd;
   std::string fits_out;
+  std::string covariance = std::string(
+      estimation::kCovarianceScalingNames.Name(estimation::StudyFitOptions{}.covariance));
   bool no_delta = false;
   // identifiability
   std::string mid_ph = "2.5:11.5:0.5", out_ph = "3:12:0.5",
@@ -260,6 +262,7 @@ int RunMonteCarloMode(const StudyArgs& a) {
   o.fit.setpoint_ph = Setpoint(a);
   o.fit.base_concentration = o.operating_point.base_concentration;
   o.fit.delta_method = !a.no_delta;
+  o.fit.covariance = estimation::kCovarianceScalingNames.Parse(a.covariance, "--covariance");
   if (auto e = estimation::Validate(o)) throw io::InputError(*e);
   const ProgressMode progress_mode = ParseProgressMode(a.progress);
 
@@ -471,6 +474,13 @@ void AddEstimatorStudyCommand(CLI::App& app, CommandAction& action) {
           ->type_name("FILE")
           ->default_str("(none)"),
       sub->add_flag("--no-delta", args->no_delta, "monte-carlo: skip the delta-method covariance"),
+      sub->add_option("--covariance",
+                      args->covariance,
+                      "monte-carlo: the Ceres forms' reported covariance (raw, "
+                      "residual-variance, propagated or sandwich)")
+          ->type_name("NAME")
+          ->check(CLI::IsMember(estimation::kCovarianceScalingNames.Names()))
+          ->capture_default_str(),
       [&] {
         CLI::Option* o = AddProgressOption(*sub, args->progress, ProgressMode::kNone);
         return o->description("monte-carlo: the replicates done; " + o->get_description());

@@ -94,7 +94,7 @@ def estimate(ph: ArrayLike, base: ArrayLike, temperature: ArrayLike = 298.0,
              residual: Literal["ph", "inverted"] = "ph",
              loss: Literal["trivial", "huber", "cauchy"] = "trivial", loss_scale: float = 1.0,
              ph_sd: float = 0.0785584,
-             covariance: Literal["raw", "residual-variance"] | None = None,
+             covariance: Literal["raw", "residual-variance", "propagated", "sandwich"] | None = None,
              start: Literal["closed-form", "given"] = "closed-form",
              given_start: tuple[float, float] = (0.0555, 4750.0)) -> dict[str, Any]:
     """Ceres fit of (Af, dGf) to readings: {af, dgf, status, usable, covariance (2x2), af_se,

@@ -40,11 +40,8 @@ py::dict Estimate(const py::object& ph,
   o.loss = estimation::ParseLossKind(loss);
   o.loss_scale = loss_scale;
   o.ph_sd = ph_sd;
-  // `pmbc estimate`'s default: raw for the pH residual, residual-variance for the inverted.
-  o.covariance_scaling = covariance ? estimation::ParseCovarianceScaling(*covariance)
-                         : o.residual == estimation::ResidualKind::kPh
-                             ? estimation::CovarianceScaling::kRaw
-                             : estimation::CovarianceScaling::kResidualVariance;
+  // `pmbc estimate`'s default, the library's: the readings' sd propagated (kPropagated).
+  if (covariance) o.covariance_scaling = estimation::ParseCovarianceScaling(*covariance);
   if (start != "closed-form" && start != "given") {
     throw io::InputError("start: \"" + start + "\" is neither closed-form nor given");
   }
@@ -119,7 +116,6 @@ py::dict AdaptParArrays(const py::object& ph,
   to.weights = weights;
   estimation::EstimatorOptions co;  // the covariance of the inverted residual, as `pmbc estimate`
   co.residual = estimation::ResidualKind::kInvertedEquilibrium;
-  co.covariance_scaling = estimation::CovarianceScaling::kResidualVariance;
   co.weights = weights;
   std::vector<double> af(n), dgf(n), af_se(n), dgf_se(n);
   std::vector<int> iterations(n);
@@ -201,8 +197,8 @@ void BindEstimation(py::module_& m) {
         "effluent; temperatures [K], flows [L/min] and split broadcast to (...). Each row starts\n"
         "from `start` (Af, dGf), or with chain=True from the previous row's converged result.\n"
         "Returns arrays af, dgf, iterations, converged, exgrt_clamped and the covariance\n"
-        "(..., 2, 2) of the inverted residual at the result (residual-variance scaling), af_se, "
-        "dgf_se.",
+        "(..., 2, 2) of the inverted residual at the result (the filtered readings' sd\n"
+        "propagated, the library's default), af_se, dgf_se.",
         arg("ph"),
         arg("base"),
         py::kw_only(),

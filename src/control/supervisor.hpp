@@ -37,6 +37,13 @@ inline EstimatorKind ParseEstimatorKind(const std::string& name) {
 }
 inline std::string ToString(EstimatorKind kind) { return std::string(kEstimatorNames.Name(kind)); }
 
+//! The library's EstimatorOptions without the covariance (the rank test still runs).
+inline estimation::EstimatorOptions ControllerCeresOptions() {
+  estimation::EstimatorOptions o;
+  o.compute_covariance = false;
+  return o;
+}
+
 //! Every setting of the controller; defaults are the base-case controller of section 6.1.
 struct SupervisorOptions {
   double setpoint_ph = 7.0;  //!< e = setpoint - pH_out (the listing hard-codes 7.0D0) [pH]
@@ -45,8 +52,10 @@ struct SupervisorOptions {
   SplitOptions split;
   EstimatorKind estimator_kind = EstimatorKind::kThesis;
   estimation::ThesisEstimatorOptions estimator;  //!< AdaptPar's settings (kThesis)
-  estimation::EstimatorOptions ceres;            //!< the Ceres estimator's (kCeres)
-  estimation::BaseBalanceOptions base_balance;   //!< the controller's assumed V and bc
+  //! The Ceres estimator's (kCeres); computes no covariance unless asked
+  //! (ControllerCeresOptions): the controller uses only the fit's status and (Af, dGf).
+  estimation::EstimatorOptions ceres = ControllerCeresOptions();
+  estimation::BaseBalanceOptions base_balance;  //!< the controller's assumed V and bc
   estimation::SsinvDenominator ssinv_denominator = estimation::SsinvDenominator::kListing;
   double base_flow_max_lpm = 1.5;  //!< clip of BF_sp to [0, 1.5] [L/min]
   //! DEVIATION [SPEC 2.5], option only: the text's ratio action, BF_sp = ratio AF at every

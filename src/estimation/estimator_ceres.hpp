@@ -47,19 +47,32 @@ enum class LossKind {
 inline constexpr NameTable<LossKind> kLossNames{
     {{LossKind::kTrivial, "trivial"}, {LossKind::kHuber, "huber"}, {LossKind::kCauchy, "cauchy"}}};
 
-//! How the covariance of (Af, dGf) is formed from C = (J'J)^-1 (Ceres Covariance).
+//! How the covariance of (Af, dGf) is formed. B = (J'J)^-1 (Ceres Covariance, DENSE_SVD, on
+//! the loss-corrected Jacobian J of the weighted residuals r_i in (log10 Af, pKa_f)).
 enum class CovarianceScaling {
-  //! C as is: the covariance when the residuals are whitened (unit variance), which the pH
-  //! residual is when ph_sd is the readings' sd and the weights are equal.
+  //! B as is: the covariance when the weighted residuals are whitened (unit variance), which
+  //! the pH residual is when ph_sd is the readings' sd and the weights are equal.
   kRaw,
-  //! s^2 C with s^2 = 2 cost / (m - 2) over the m points with positive weight: the usual
-  //! least-squares estimate when the residuals' variance is unknown (inverted residual).
-  //! With three points s^2 has one degree of freedom.
+  //! s^2 B with s^2 = 2 cost / (m - 2) over the m points with positive weight: the usual
+  //! least-squares estimate when the residuals' variance is unknown and equal. With three
+  //! points s^2 has one degree of freedom.
   kResidualVariance,
+  //! The default: the readings' sd (ph_sd) propagated through the residual chosen,
+  //! B J' V J B with V = diag(v_i), v_i = (dr_i/dpH_i)^2 ph_sd^2 (sqrt(w_i) included): w_i for
+  //! the pH residual; w_i (ln10 (10^pH_i - Af_i h_i (2 h_i + e_i) / (h_i (C_i + e_i))^2) ph_sd)^2
+  //! for the inverted. The first-order (delta-method) covariance of the estimates for any
+  //! weights; equal to kRaw for the pH residual with equal weights.
+  kPropagated,
+  //! The robust (sandwich, HC0) covariance B J' diag(r_i^2) J B: valid when the residuals'
+  //! variances are unknown and unequal, with many readings (a batch fit). With three
+  //! readings and two parameters (one degree of freedom) it is far too small.
+  kSandwich,
 };
 inline constexpr NameTable<CovarianceScaling> kCovarianceScalingNames{
     {{CovarianceScaling::kRaw, "raw"},
-     {CovarianceScaling::kResidualVariance, "residual-variance"}}};
+     {CovarianceScaling::kResidualVariance, "residual-variance"},
+     {CovarianceScaling::kPropagated, "propagated"},
+     {CovarianceScaling::kSandwich, "sandwich"}}};
 
 //! Where the minimiser starts.
 enum class StartKind {
@@ -105,8 +118,10 @@ struct EstimatorOptions {
   //! sd of the readings fitted [pH]: the filtered readings' (AdaptPar's readings are filtered).
   double ph_sd = kFilteredPhSd;
   StartKind start = StartKind::kClosedForm;
-  CovarianceScaling covariance_scaling = CovarianceScaling::kRaw;
-  bool compute_covariance = true;      //!< Ceres Covariance (DENSE_SVD) at the solution
+  CovarianceScaling covariance_scaling = CovarianceScaling::kPropagated;
+  //! Ceres Covariance (DENSE_SVD) at the solution. The rank test runs either way. The
+  //! controller sets it false (control::SupervisorOptions): it uses no covariance.
+  bool compute_covariance = true;
   int max_iterations = 50;             //!< Solver::Options::max_num_iterations
   double function_tolerance = 1e-12;   //!< |dcost| / cost [-]
   double gradient_tolerance = 1e-12;   //!< max-norm of the projected gradient [cost units]
@@ -153,7 +168,7 @@ struct CovarianceResult {
   //! sigma_min / sigma_max of the Jacobian in (log10 Af, pKa_f), columns scaled to unit
   //! norm [-]; 0 with fewer than two points
   double singular_value_ratio = 0.0;
-  //! s^2 used by kResidualVariance (1 for kRaw) [-]
+  //! s^2 used by kResidualVariance (1 for the other scalings) [-]
   double residual_variance = 1.0;
   //! [[var Af, cov], [cov, var dGf]] in [(mol/L)^2, mol/L cal/mol, (cal/mol)^2]; NaN if none
   Eigen::Matrix2d covariance = Eigen::Matrix2d::Constant(std::numeric_limits<double>::quiet_NaN());
@@ -259,7 +274,7 @@ inline ResidualKind ParseResidualKind(const std::string& name) {  //!< inverted 
 inline LossKind ParseLossKind(const std::string& name) {  //!< trivial | huber | cauchy
   return kLossNames.Parse(name, "loss");
 }
-//! raw | residual-variance
+//! raw | residual-variance | propagated | sandwich
 inline CovarianceScaling ParseCovarianceScaling(const std::string& name) {
   return kCovarianceScalingNames.Parse(name, "covariance scaling");
 }

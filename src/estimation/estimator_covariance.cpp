@@ -3,6 +3,7 @@
 #include "estimation/estimator_covariance.hpp"
 
 #include <Eigen/SVD>
+#include <cmath>
 #include <stdexcept>
 #include <utility>
 #include <vector>
@@ -11,6 +12,23 @@
 
 namespace pmbc::estimation {
 namespace detail {
+namespace {
+
+//! dr_i/dpH_i: how point i's weighted residual moves with its reading, at Af [mol/L].
+//!   pH residual:  r_i = sqrt(w_i) (pH_model - pH_i) / sd           -> -sqrt(w_i) / sd
+//!   inverted:     r_i = sqrt(w_i) (E - b_i Af + 10^pH_i),  b_i = dil_i / D_i,
+//!                 D_i = h_i (C_i + e_i) = h_i^2 - Kw + h_i e_i,  dh_i/dpH_i = -ln10 h_i
+//!                 -> sqrt(w_i) ln10 (10^pH_i - Af dil_i h_i (2 h_i + e_i) / D_i^2)
+//! [W89 Eq. 3.4.11, App. F]
+double ReadingDerivative(const PointReading& q, const EstimatorOptions& o, double af) {
+  if (o.residual == ResidualKind::kPh) return -q.sqrt_weight / o.ph_sd;
+  const double h = std::pow(10.0, -q.ph);
+  const double d = h * h - q.kw + h * q.base;
+  return q.sqrt_weight * model::kLn10 *
+         (1.0 / h - af * q.dilution * h * (2.0 * h + q.base) / (d * d));
+}
+
+}  // namespace
 
 CovarianceResult ComputeCovariance(FitProblem& f,
                                    const Prepared& p,
@@ -20,12 +38,12 @@ CovarianceResult ComputeCovariance(FitProblem& f,
   // Jacobian of the (loss-corrected) residuals in (log10 Af, pKa_f), as Ceres Covariance
   // sees it, to test the rank first (Covariance::Compute logs an error when it fails).
   Eigen::Matrix<double, Eigen::Dynamic, 2, Eigen::RowMajor> jac(p.m, 2);
+  Eigen::VectorXd res(p.m);
   for (int i = 0; i < p.m; ++i) {
     double ci = 0.0;
-    double ri = 0.0;
     double* jrow[1] = {jac.data() + 2 * i};
     if (!f.problem.EvaluateResidualBlock(
-            f.blocks[static_cast<std::size_t>(i)], true, &ci, &ri, jrow)) {
+            f.blocks[static_cast<std::size_t>(i)], true, &ci, &res(i), jrow)) {
       c.rank_deficient = true;  // not evaluable: no rank to speak of
       return c;
     }
@@ -68,10 +86,33 @@ CovarianceResult ComputeCovariance(FitProblem& f,
     c.residual_variance = p.m > 2 ? 2.0 * cost / (p.m - 2) : kNaN;
     if (!Finite(c.residual_variance)) return c;  // no degrees of freedom to scale with
   }
+  const double af = std::pow(10.0, f.x[0]);
+  Eigen::Matrix2d cint = Eigen::Map<const Eigen::Matrix2d>(cx);
+  if (o.covariance_scaling == CovarianceScaling::kPropagated ||
+      o.covariance_scaling == CovarianceScaling::kSandwich) {
+    // Sandwich B M B with B = (J'J)^-1 from Ceres and the meat M = sum_i v_i J_i' J_i:
+    //   kPropagated: v_i = (dr_i/dpH_i)^2 ph_sd^2, the variance the readings' noise gives r_i
+    //                (first order; with a robust loss J is the loss-corrected Jacobian, exact
+    //                where the loss is quadratic);
+    //   kSandwich:   v_i = r_i^2 (HC0).
+    Eigen::Matrix2d meat = Eigen::Matrix2d::Zero();
+    int row = 0;
+    for (std::size_t k = 0; k < p.points.size(); ++k) {
+      if (!p.active[k]) continue;
+      double v = res(row) * res(row);
+      if (o.covariance_scaling == CovarianceScaling::kPropagated) {
+        const double g = ReadingDerivative(p.points[k], o, af) * o.ph_sd;
+        v = g * g;
+      }
+      const Eigen::RowVector2d j = jac.row(row);
+      meat.noalias() += v * (j.transpose() * j);
+      ++row;
+    }
+    const Eigen::Matrix2d bread = cint;
+    cint = bread * meat * bread;
+  }
   // C(Af, dGf) = T C(log10 Af, pKa) T' with T = diag(dAf/dlog10Af, ddGf/dpKa)
   //            = diag(Af ln10, R T ln10)
-  const Eigen::Map<const Eigen::Matrix2d> cint(cx);
-  const double af = std::pow(10.0, f.x[0]);
   const Eigen::Vector2d t(af * model::kLn10, 1.0 / PkaPerDgf(p.temperature_k));
   c.covariance = c.residual_variance * (t.asDiagonal() * cint * t.asDiagonal());
   c.af_standard_error = std::sqrt(c.covariance(0, 0));

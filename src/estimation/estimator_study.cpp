@@ -56,8 +56,7 @@ StudyFit FitOnce(const EstimationData& data,
     EstimatorOptions eo;
     eo.residual =
         config.form == StudyForm::kPh ? ResidualKind::kPh : ResidualKind::kInvertedEquilibrium;
-    eo.covariance_scaling = config.form == StudyForm::kPh ? CovarianceScaling::kRaw
-                                                          : CovarianceScaling::kResidualVariance;
+    eo.covariance_scaling = options.covariance;
     eo.weights = config.weights;
     eo.ph_sd = options.ph_sd;
     const EstimationResult r = Estimate(data, eo, start);
@@ -65,7 +64,10 @@ StudyFit FitOnce(const EstimationData& data,
     f.status = r.status;
     f.usable = r.usable();
     f.singular_value_ratio = r.covariance.singular_value_ratio;
-    f.reported_quantile = config.form == StudyForm::kPh ? kZ95 : kT95OneDof;
+    // s^2 from three points has one degree of freedom: t(1); the others are z intervals.
+    f.reported_quantile =
+        options.covariance == CovarianceScaling::kResidualVariance && r.points == 3 ? kT95OneDof
+                                                                                    : kZ95;
     if (f.usable && r.covariance.computed) {
       const SetPoint sp = SetPointAt(f.acid, data, options);
       Eigen::Matrix<double, 3, 2> t;

@@ -74,8 +74,8 @@ EstimationData TrueReadings(const TrueWastewater& w, const OperatingPoint& op);
 //! The estimator forms under study.
 enum class StudyForm {
   kThesis,    //!< AdaptPar as printed (estimator_thesis.hpp)
-  kInverted,  //!< Ceres, the thesis's inverted residual; covariance scaled by s^2 (1 dof)
-  kPh,        //!< Ceres, the pH residual; raw covariance (whitened by the readings' sd)
+  kInverted,  //!< Ceres, the thesis's inverted residual (StudyFitOptions::covariance)
+  kPh,        //!< Ceres, the pH residual (StudyFitOptions::covariance)
 };
 //! The forms' names: the thesis estimator's, and the Ceres forms by their residual's.
 inline constexpr NameTable<StudyForm> kStudyFormNames{
@@ -115,11 +115,14 @@ struct StudyFitOptions {
   //! linear on that scale) and well above AdaptPar's convergence noise (its |dAf| < 1e-12
   //! moves dGf by up to 0.3 cal/mol with the effluent near pH 12, section 9).
   double delta_step_ph = 1e-3;
+  //! The Ceres forms' reported covariance: the library's default (the readings' sd
+  //! propagated through each residual), z intervals; kResidualVariance gets t(m - 2).
+  CovarianceScaling covariance = EstimatorOptions{}.covariance_scaling;
 };
 
 //! The z and t quantiles of two-sided 95 % intervals: z for a known residual variance (the
-//! pH residual's raw covariance, the delta method), t with 1 degree of freedom for the
-//! inverted residual's s^2 from three points.
+//! propagated covariance, the delta method), t with 1 degree of freedom for s^2 from three
+//! points (CovarianceScaling::kResidualVariance).
 inline constexpr double kZ95 = 1.959963984540054;
 inline constexpr double kT95OneDof = 12.706204736174705;
 //! chi^2 quantiles at 0.95 with 1 and 2 degrees of freedom (profile deviance, ellipses).

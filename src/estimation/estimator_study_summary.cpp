@@ -66,8 +66,10 @@ std::string MonteCarloMarkdown(const MonteCarloOptions& o, const MonteCarloResul
      << "base flow that brings the true effluent to pH " << Sig(o.fit.setpoint_ph, 4)
      << " at this split: " << Sig(r.true_bf_for_setpoint, 6) << " L/min\n\n"
      << "Reference = the form's noise-free fit. Coverage of 95 % intervals: reported = the "
-        "estimator's covariance (ph: raw, z; inverted: s^2 with 1 dof, t(1) = 12.71; thesis: "
-        "none), delta = the fit differentiated with respect to the readings (z).\n";
+        "estimator's covariance ("
+     << ToString(o.fit.covariance)
+     << (o.fit.covariance == CovarianceScaling::kResidualVariance ? ", t(1) = 12.71" : ", z")
+     << "; thesis: none), delta = the fit differentiated with respect to the readings (z).\n";
   const std::pair<const char*, const QuantityStudy ConfigStudy::*> qs[] = {
       {"Af [mol/L]", &ConfigStudy::af},
       {"dGf [cal/mol]", &ConfigStudy::dgf},

@@ -7,6 +7,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/LU>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <iostream>
@@ -187,31 +188,47 @@ TEST(EstimatorCeres, CeresMinimisesTheThesisResidualNoWorseThanAdaptPar) {
 struct McCase {
   FictitiousAcid truth;
   double bf_lpm;
+  ResidualKind residual = ResidualKind::kPh;
+  std::array<double, kNumPoints> weights = {1.0, 1.0, 1.0};
 };
 
 void PrintTo(const McCase& c, std::ostream* os) {
-  *os << "af" << c.truth.af << "_dgf" << c.truth.dgf << "_bf" << c.bf_lpm;
+  *os << ToString(c.residual) << "_af" << c.truth.af << "_dgf" << c.truth.dgf << "_bf" << c.bf_lpm
+      << "_w" << c.weights[0] << "_" << c.weights[1] << "_" << c.weights[2];
 }
 
 class StandardErrors : public ::testing::TestWithParam<McCase> {};
 
-TEST_P(StandardErrors, PhResidualRawCovarianceMatchesMonteCarloWithin15Percent) {
-  // Readings with Gaussian noise of the filtered readings' sd, fitted with that sd and
-  // equal weights: the residuals are whitened and (J'J)^-1 is the covariance. Compare the
-  // standard errors at the truth with the spread of 400 fits (sampling error of an sd from
-  // 400 draws: 1/sqrt(800) = 3.5 %; the rest of the 15 % is the nonlinearity of the
-  // titration curve over +-0.08 pH).
+// The spread of the fits to kMcFits noisy copies of the readings [the estimates' units].
+constexpr int kMcFits = 2000;
+// The noise: a tenth of the filtered readings' sd, so that the titration curve is linear on
+// its scale and the first-order covariance must match the spread to the sampling error. (At
+// the full sd the curvature makes Af's SE 5-12 % below its spread at these points, for every
+// residual and weight set; dGf's 0-3 %. The estimator study's coverage measures that.)
+constexpr double kNoiseScale = 0.1;
+// |SE at the truth / MC spread - 1| allowed: the sd of kMcFits Gaussian draws has a relative
+// sampling error of 1/sqrt(2 (n - 1)) = 1.6 %; 4 of them, 6.3 %. Measured: within 2.7 %. A
+// covariance that treats the weights as precisions (raw, (J'WJ)^-1) is 15-18 % off for Af with
+// 0.1/0.4/0.5; the raw covariance of the inverted residual (the default before issue 21) is
+// 90 to 230 times too small.
+constexpr double kSeRelTol = 0.063;
+
+TEST_P(StandardErrors, DefaultCovarianceMatchesMonteCarlo) {
+  // Readings with Gaussian noise of sd EstimatorOptions::ph_sd, fitted with the library's
+  // default covariance (kPropagated) and the case's residual and weights: the standard errors
+  // at the truth against the spread of the fits.
   const McCase c = GetParam();
   const EstimationData d0 = ConsistentData(c.truth, 2.0, c.bf_lpm);
   EstimatorOptions o;
-  o.residual = ResidualKind::kPh;  // ph_sd = 0.0785584, covariance kRaw (the defaults)
+  o.residual = c.residual;
+  o.weights = c.weights;
+  o.ph_sd = kNoiseScale * kFilteredPhSd;
   const CovarianceResult at_truth = EstimateCovariance(d0, o, c.truth);
   ASSERT_TRUE(at_truth.computed);
 
-  constexpr int kFits = 400;
   Gaussian noise(20240607);
   std::vector<double> af, dgf;
-  for (int k = 0; k < kFits; ++k) {
+  for (int k = 0; k < kMcFits; ++k) {
     EstimationData d = d0;
     for (double& ph : d.ph) ph += o.ph_sd * noise.Next();
     const EstimationResult r = Estimate(d, o);
@@ -227,21 +244,55 @@ TEST_P(StandardErrors, PhResidualRawCovarianceMatchesMonteCarloWithin15Percent) 
     for (double x : v) ss += (x - mean) * (x - mean);
     return std::sqrt(ss / static_cast<double>(v.size() - 1));
   };
-  constexpr double kSeRelTol = 0.15;  // issue 7
   const double af_ratio = at_truth.af_standard_error / spread(af);
   const double dgf_ratio = at_truth.dgf_standard_error / spread(dgf);
   std::cout << "effluent pH " << d0.ph[2] << ": SE/MC Af " << af_ratio << " (SE "
-            << at_truth.af_standard_error << " mol/L), dGf " << dgf_ratio << " (SE "
-            << at_truth.dgf_standard_error << " cal/mol)\n";
+            << at_truth.af_standard_error << ", MC " << spread(af) << " mol/L), dGf " << dgf_ratio
+            << " (SE " << at_truth.dgf_standard_error << ", MC " << spread(dgf) << " cal/mol)\n";
   EXPECT_NEAR(af_ratio, 1.0, kSeRelTol);
   EXPECT_NEAR(dgf_ratio, 1.0, kSeRelTol);
 }
 
-INSTANTIATE_TEST_SUITE_P(OperatingPoints,
-                         StandardErrors,
-                         ::testing::Values(McCase{kTruth, 0.9},                          // pH 5.1
-                                           McCase{{.af = 0.0555, .dgf = 4750.0}, 1.11},  // 8.0
-                                           McCase{{.af = 0.03, .dgf = 7000.0}, 0.6}));   // 8.7
+constexpr std::array<double, kNumPoints> kUnequal = {0.1, 0.4, 0.5};
+INSTANTIATE_TEST_SUITE_P(
+    OperatingPoints,
+    StandardErrors,
+    ::testing::Values(McCase{kTruth, 0.9},                               // pH 5.1
+                      McCase{{.af = 0.0555, .dgf = 4750.0}, 1.11},       // 8.0
+                      McCase{{.af = 0.03, .dgf = 7000.0}, 0.6},          // 8.7
+                      McCase{kTruth, 0.9, ResidualKind::kPh, kUnequal},  //
+                      McCase{{.af = 0.03, .dgf = 7000.0}, 0.6, ResidualKind::kPh, kUnequal},
+                      McCase{kTruth, 0.9, ResidualKind::kInvertedEquilibrium},  //
+                      McCase{
+                          {.af = 0.0555, .dgf = 4750.0}, 1.11, ResidualKind::kInvertedEquilibrium},
+                      McCase{kTruth, 0.9, ResidualKind::kInvertedEquilibrium, kUnequal}));
+
+TEST(StandardErrors, PropagatedIsRawForThePhResidualWithEqualWeights) {
+  // v_i = w_i' = 1: B J'J B = B. With unequal weights they differ; the sandwich of exact data
+  // (r_i = 0) is zero.
+  const EstimationData d = ConsistentData(kTruth);
+  EstimatorOptions o;
+  o.residual = ResidualKind::kPh;
+  ASSERT_EQ(o.covariance_scaling, CovarianceScaling::kPropagated);  // the default
+  const CovarianceResult propagated = EstimateCovariance(d, o, kTruth);
+  o.covariance_scaling = CovarianceScaling::kRaw;
+  const CovarianceResult raw = EstimateCovariance(d, o, kTruth);
+  ASSERT_TRUE(propagated.computed);
+  ASSERT_TRUE(raw.computed);
+  EXPECT_NEAR(propagated.af_standard_error, raw.af_standard_error, 1e-10 * raw.af_standard_error);
+  EXPECT_NEAR(
+      propagated.dgf_standard_error, raw.dgf_standard_error, 1e-10 * raw.dgf_standard_error);
+  o.weights = {0.1, 0.4, 0.5};
+  const CovarianceResult raw_unequal = EstimateCovariance(d, o, kTruth);
+  o.covariance_scaling = CovarianceScaling::kPropagated;
+  const CovarianceResult propagated_unequal = EstimateCovariance(d, o, kTruth);
+  EXPECT_GT(std::abs(propagated_unequal.af_standard_error / raw_unequal.af_standard_error - 1.0),
+            0.05);
+  o.covariance_scaling = CovarianceScaling::kSandwich;
+  const CovarianceResult sandwich = EstimateCovariance(d, o, kTruth);
+  ASSERT_TRUE(sandwich.computed);
+  EXPECT_LT(sandwich.af_standard_error, 1e-6 * raw.af_standard_error);
+}
 
 TEST(StandardErrors, ResidualVarianceScalingIsZeroOnExactDataAndRawIsNot) {
   // The two conventions: s^2 = 2 cost / (m - 2) vanishes on exact data.
@@ -539,7 +590,10 @@ TEST(EstimatorOptions, ParsersRoundTripAndRejectUnknownNames) {
   for (auto k : {LossKind::kTrivial, LossKind::kHuber, LossKind::kCauchy}) {
     EXPECT_EQ(ParseLossKind(ToString(k)), k);
   }
-  for (auto k : {CovarianceScaling::kRaw, CovarianceScaling::kResidualVariance}) {
+  for (auto k : {CovarianceScaling::kRaw,
+                 CovarianceScaling::kResidualVariance,
+                 CovarianceScaling::kPropagated,
+                 CovarianceScaling::kSandwich}) {
     EXPECT_EQ(ParseCovarianceScaling(ToString(k)), k);
   }
   EXPECT_THROW(ParseResidualKind("pH"), std::invalid_argument);

@@ -224,6 +224,39 @@ TEST(MonteCarlo, CoverageNear95PercentWhereTheModelIsRight) {
   EXPECT_NEAR(c.dgf.coverage_delta.p, 0.95, kCoverageTol);
 }
 
+// At the study's default design point (the thesis's start, multicomponent wastewater), the
+// Ceres forms' reported (default, propagated) 95 % intervals cover as the delta method's do for
+// every weight set: the same first-order covariance, computed from the fit's Jacobian instead of
+// by refits. (`pmbc estimator-study --mode monte-carlo`, 2000 replicates: 95.0-97.1 % for all 24,
+// docs/estimation.md section 11.1.)
+TEST(MonteCarlo, ReportedCoverageIsTheDeltaMethodsForEveryWeightSet) {
+  MonteCarloOptions o;
+  o.configs.clear();
+  for (const StudyConfig& c : ThesisStudyConfigs()) {
+    if (c.form != StudyForm::kThesis) o.configs.push_back(c);
+  }
+  o.replicates = 500;
+  const MonteCarloResult r = RunMonteCarlo(o);
+  // Both intervals are judged on the same replicates: they differ only where one covers and
+  // the other does not. Measured over 2000 replicates: no difference at all. The covariances
+  // reported before issue 21 differed by up to 5.0 %: the pH residual's raw one, which treats
+  // the weights as precisions (Af, 0.1/0.4/0.5: 91.1 against 96.2 %), and the inverted
+  // residual's s^2-scaled one with t(1) (Af, 0.1/0.4/0.5: 91.25 against 96.3 %).
+  constexpr double kPairedTol = 0.01;
+  // The aim 93-97 %, widened by 3.5 binomial MCSE of 500 replicates at 95 % (3.4 %).
+  const double band = 3.5 * std::sqrt(0.95 * 0.05 / o.replicates);
+  for (const ConfigStudy& c : r.configs) {
+    SCOPED_TRACE(ToString(c.config.form) + " " + WeightsLabel(c.config.weights));
+    EXPECT_EQ(c.used, o.replicates);
+    for (const auto* q : {&c.af, &c.dgf, &c.bf_sp}) {
+      EXPECT_NEAR(q->coverage_reported.p, q->coverage_delta.p, kPairedTol);
+      EXPECT_GE(q->coverage_reported.p, 0.93 - band);
+      EXPECT_LE(q->coverage_reported.p, 0.97 + band);
+    }
+    EXPECT_NEAR(c.joint_reported.p, c.joint_delta.p, kPairedTol);
+  }
+}
+
 TEST(MonteCarlo, IsReproducibleAndReplicatesDoNotDependOnTheirNumber) {
   MonteCarloOptions o;
   o.configs = {{.form = StudyForm::kInverted}};

@@ -192,8 +192,9 @@ TEST(NameTables, ParsersKeepTheirMessages) {
             "unknown residual 'x'; choose inverted or ph");
   EXPECT_EQ(MessageOf(estimation::ParseLossKind, x),
             "unknown loss 'x'; choose trivial, huber or cauchy");
-  EXPECT_EQ(MessageOf(estimation::ParseCovarianceScaling, x),
-            "unknown covariance scaling 'x'; choose raw or residual-variance");
+  EXPECT_EQ(
+      MessageOf(estimation::ParseCovarianceScaling, x),
+      "unknown covariance scaling 'x'; choose raw, residual-variance, propagated or sandwich");
   EXPECT_EQ(MessageOf(estimation::ParseStudyForm, "newton"),
             "unknown estimator form 'newton'; choose thesis, inverted or ph");
   EXPECT_EQ(MessageOf(estimation::ParseNoiseKind, "gauss"),
