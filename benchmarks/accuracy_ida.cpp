@@ -12,7 +12,9 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
+#include <ctime>
 #include <functional>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -203,6 +205,76 @@ void TightPh(const Fixture& f) {
   }
 }
 
+// Issue 21's engine changes one at a time (the influent outside the DAE is in all of them):
+// errors and counters, and the CPU time of the replay against the exact engine's in this
+// process (best of 3 each; the machine is shared, so the ratio is the figure).
+double BestCpuSeconds(const std::function<void()>& run) {
+  double best = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < 3; ++i) {
+    const std::clock_t t0 = std::clock();
+    run();
+    best = std::min(best, static_cast<double>(std::clock() - t0) / CLOCKS_PER_SEC);
+  }
+  return best;
+}
+
+void Engine21(const Fixture& f) {
+  const double exact_s =
+      BestCpuSeconds([&f] { (void)model::Replay(f.inputs, model::EngineKind::kExact, {}); });
+  Emit("engine21", "exact", "cpu_s", exact_s);
+  struct Case {
+    std::string name;
+    model::IdaOptions o;
+  };
+  std::vector<Case> cases;
+  for (double rtol : {1e-7, 1e-6, 5e-6, 1e-5}) {
+    model::IdaOptions o;
+    o.rtol = rtol;
+    o.linear_solver = model::IdaLinearSolver::kEigen;
+    o.ph_absolute_tolerance = false;
+    cases.push_back({"eigen_phrel_rtol" + Sci(rtol), o});
+    o.linear_solver = model::IdaLinearSolver::kBlockTriangular;
+    cases.push_back({"tri_phrel_rtol" + Sci(rtol), o});
+    o.ph_absolute_tolerance = true;
+    cases.push_back({"tri_phabs_rtol" + Sci(rtol), o});
+    for (double eta : {1.5, 3.0}) {
+      o.eta_max = eta;
+      cases.push_back({"tri_phabs_eta" + Sci(eta) + "_rtol" + Sci(rtol), o});
+    }
+  }
+  for (const Case& c : cases) {
+    Compare("engine21", c.name, f.inputs, f.exact, c.o);
+    model::EngineOptions eo;
+    eo.ida = c.o;
+    const double s = BestCpuSeconds([&] {
+      (void)model::Replay(f.inputs, model::EngineKind::kIda, {}, model::ListingInitialState(), eo);
+    });
+    Emit("engine21", c.name, "cpu_s", s);
+    Emit("engine21", c.name, "x_exact", s / exact_s);
+  }
+}
+
+// The pH in the error test at tight rtol with IDA's 500 steps per call: does a smaller step
+// growth bound (IDASetEtaMax) keep IDA out of the trap of docs/engines.md 5.4?
+void EtaTrap(const Fixture& f) {
+  for (double eta : {2.0, 1.5, 1.2}) {
+    for (double rtol : {1e-9, 1e-10, 1e-11, 1e-12}) {
+      for (double atol_ph : {1e-8, 1e-10, 1e-12}) {
+        model::IdaOptions o;
+        o.rtol = rtol;
+        o.atol_ph = atol_ph;
+        o.max_steps = 500;
+        o.eta_max = eta;
+        Compare("eta_trap",
+                "eta" + Sci(eta) + "_rtol" + Sci(rtol) + "_atolph" + Sci(atol_ph),
+                f.inputs,
+                f.exact,
+                o);
+      }
+    }
+  }
+}
+
 // The other thesis seeds and the blender, at the defaults.
 void Seeds(const Fixture& f) {
   Compare("seeds", "seed747", f.inputs, f.exact, {});
@@ -226,7 +298,9 @@ int main(int argc, char** argv) {
       {"formulation", Formulation},
       {"restart", Restart},
       {"tight_ph_in", TightPh},
-      {"seeds", Seeds}};
+      {"seeds", Seeds},
+      {"engine21", Engine21},
+      {"eta_trap", EtaTrap}};
   const Fixture f;
   std::printf("study,case,measure,value\n");
   for (const auto& [name, run] : studies) {

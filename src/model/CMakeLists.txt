@@ -1,5 +1,6 @@
 pmbc_add_library(model
   eigen_linear_solver.cpp
+  triangular_linear_solver.cpp
   equilibrium.cpp
   equilibrium_thesis.cpp
   exact_engine.cpp

@@ -13,6 +13,7 @@
 #include "model/eigen_linear_solver.hpp"
 #include "model/equilibrium.hpp"
 #include "model/fast_nvector.hpp"
+#include "model/triangular_linear_solver.hpp"
 
 namespace pmbc::model {
 namespace {
@@ -39,7 +40,7 @@ IdaEngine::IdaEngine(const PlantParams& params,
     : PlantEngine(params),
       params_(params),
       options_(options),
-      dae_(params, options.formulation, options.algebra),
+      dae_(params, options.formulation, options.algebra, options.outlet_integral),
       state_(initial) {
   if (auto err = Validate(options)) throw std::invalid_argument("IdaEngine: " + *err);
   if (!(params.dt_s > 0.0) || !std::isfinite(params.dt_s)) {
@@ -68,16 +69,29 @@ IdaEngine::IdaEngine(const PlantParams& params,
                                       : options.atol_concentration;
     }
   }
+  if (dae_.outlet_integral()) {  // Q ~ c dt
+    for (std::size_t c = 0; c < MixerDae::kComponents; ++c) {
+      const auto comp = static_cast<VesselComponent>(c);
+      atol[dae_.OutletIntegralIndex(comp)] = atol[dae_.Index(0, comp)] * params.dt_s;
+    }
+  }
+  rel_.assign(dae_.size(), options.rtol);
   for (std::size_t i = dae_.differential_size(); i < dae_.size(); ++i) {
-    atol[i] = options.formulation == IdaFormulation::kXDelta ? options.atol_concentration
-                                                             : options.atol_ph;
+    if (options.formulation == IdaFormulation::kXDelta) {
+      atol[i] = options.atol_concentration;
+    } else if (options.ph_absolute_tolerance) {
+      atol[i] = options.rtol / std::log(10.0) + options.atol_ph;  // rtol of [H+]
+      rel_[i] = 0.0;
+    } else {
+      atol[i] = options.atol_ph;
+    }
   }
 
   mem_.reset(CheckNew(IDACreate(ctx_), "IDACreate"));
   void* mem = mem_.get();
   CheckIda(IDASetErrHandlerFn(mem, &IdaEngine::ErrorHandler, this), "IDASetErrHandlerFn");
   CheckIda(IDAInit(mem, &IdaEngine::ResidualCallback, 0.0, y_.get(), yp_.get()), "IDAInit");
-  CheckIda(IDASVtolerances(mem, options.rtol, atol_.get()), "IDASVtolerances");
+  CheckIda(IDAWFtolerances(mem, &IdaEngine::WeightsCallback), "IDAWFtolerances");
   CheckIda(IDASetUserData(mem, this), "IDASetUserData");
   CheckIda(IDASetId(mem, id_.get()), "IDASetId");
   if (dae_.points() > 0) {
@@ -88,11 +102,14 @@ IdaEngine::IdaEngine(const PlantParams& params,
   CheckIda(IDASetNonlinConvCoef(mem, options.nonlinear_convergence_coefficient),
            "IDASetNonlinConvCoef");
   CheckIda(IDASetMaxNumSteps(mem, options.max_steps), "IDASetMaxNumSteps");
+  CheckIda(IDASetEtaMax(mem, options.eta_max), "IDASetEtaMax");
   if (std::isfinite(options.max_step_s)) {
     CheckIda(IDASetMaxStep(mem, options.max_step_s), "IDASetMaxStep");
   }
   a_.reset(CheckNew(SUNDenseMatrix(n, n, ctx_), "SUNDenseMatrix"));
-  if (options.linear_solver == IdaLinearSolver::kEigen) {
+  if (options.linear_solver == IdaLinearSolver::kBlockTriangular) {
+    ls_ = MakeBlockTriangularLinearSolver(ctx_, dae_.size(), dae_.DiagonalBlocks());
+  } else if (options.linear_solver == IdaLinearSolver::kEigen) {
     ls_ = MakeEigenDenseLinearSolver(ctx_, dae_.size());
   } else {
     ls_.reset(CheckNew(SUNLinSol_Dense(y_.get(), a_.get(), ctx_), "SUNLinSol_Dense"));
@@ -138,6 +155,19 @@ int IdaEngine::JacobianCallback(sunrealtype /*t*/,
   }
 }
 
+int IdaEngine::WeightsCallback(N_Vector y, N_Vector ewt, void* self) noexcept {
+  const auto* e = static_cast<const IdaEngine*>(self);
+  const std::span<const double> yv = Span(y);
+  const std::span<double> w = Span(ewt);
+  const std::span<const double> atol = Span(e->atol_.get());
+  for (std::size_t i = 0; i < yv.size(); ++i) {
+    const double tol = e->rel_[i] * std::abs(yv[i]) + atol[i];
+    if (!(tol > 0.0)) return -1;  // IDA: a weight that is not positive
+    w[i] = 1.0 / tol;
+  }
+  return 0;
+}
+
 void IdaEngine::ErrorHandler(
     int error_code, const char* /*module*/, const char* function, char* msg, void* self) noexcept {
   if (error_code >= 0) return;  // warnings: the counters and the flags say enough
@@ -170,7 +200,10 @@ void IdaEngine::FailIda(
   info.message = flag_name ? std::move(message) : last_message_;
   info.state = dae_.State(y);
   if (!params_.blender) info.state.blender = state_.blender;
-  for (std::size_t j = 0; j < dae_.points(); ++j) info.ph[j] = dae_.Ph(j, y);
+  info.ph[0] = influent_ph_;
+  for (std::size_t j = dae_.first_point(); j < dae_.first_point() + dae_.points(); ++j) {
+    info.ph[j] = dae_.Ph(j, y);
+  }
   // Leave the engine at the last completed sample.
   std::copy(saved_y_.begin(), saved_y_.end(), y.begin());
   std::copy(saved_yp_.begin(), saved_yp_.end(), Span(yp_.get()).begin());
@@ -181,7 +214,7 @@ double IdaEngine::SolvePoint(std::size_t point, double t_local) {
   static constexpr const char* kPointName[] = {"influent", "midpoint", "effluent", "blender"};
   const std::span<double> y = Span(y_.get());
   SpeciationOptions o;
-  o.ph_guess = dae_.points() > 0 ? dae_.Ph(point, y) : ph_guess_[point];
+  o.ph_guess = dae_.HasAlgebraic(point) ? dae_.Ph(point, y) : ph_guess_[point];
   const Composition c =
       NonNegative(dae_.PointComposition(point, y), stats_.ida_clamped_concentrations);
   SpeciationResult r;
@@ -204,14 +237,14 @@ double IdaEngine::SolvePoint(std::size_t point, double t_local) {
             std::string("the speciation at the ") + kPointName[point] + " did not converge in " +
                 std::to_string(r.iterations) + " iterations");
   }
-  if (dae_.points() > 0) dae_.SetAlgebraic(point, r, y);
+  if (dae_.HasAlgebraic(point)) dae_.SetAlgebraic(point, r, y);
   ph_guess_[point] = r.ph;
   return r.ph;
 }
 
 void IdaEngine::InitialiseAlgebraic() {
   const std::span<double> y = Span(y_.get());
-  for (std::size_t j = 0; j < dae_.points(); ++j) {
+  for (std::size_t j = dae_.first_point(); j < dae_.first_point() + dae_.points(); ++j) {
     if (options_.initial_ph_guess) {
       dae_.SetAlgebraicFromPh(j, *options_.initial_ph_guess, y);
     } else {
@@ -230,7 +263,7 @@ double IdaEngine::CurvatureStep() {
   const std::size_t in_test = options_.ph_in_error_test ? dae_.size() : dae_.differential_size();
   double sum = 0.0;
   for (std::size_t i = 0; i < in_test; ++i) {
-    const double w = ypp[i] / (options_.rtol * std::abs(y[i]) + atol[i]);
+    const double w = ypp[i] / (rel_[i] * std::abs(y[i]) + atol[i]);
     sum += w * w;
   }
   // IDA's WRMS norm divides by every component, masked or not.
@@ -251,9 +284,17 @@ void IdaEngine::Restart() {
   const std::span<double> yp = Span(yp_.get());
   double h0 = options_.initial_step == IdaInitialStep::kLast ? next_step_s_ : 0.0;
   const bool scalar = options_.restart == IdaRestart::kScalar || dae_.points() == 0;
+  if (dae_.outlet_integral()) {  // each sample's integral from 0
+    for (std::size_t c = 0; c < MixerDae::kComponents; ++c) {
+      y[dae_.OutletIntegralIndex(static_cast<VesselComponent>(c))] = 0.0;
+    }
+  }
+  influent_ph_ = SolvePoint(0, 0.0);  // constant over the sample: outside the DAE
   if (scalar) {
     // y_a by the scalar solve, y'_d = f(y_d), y'_a from the differentiated constraint.
-    for (std::size_t j = 0; j < dae_.points(); ++j) (void)SolvePoint(j, 0.0);
+    for (std::size_t j = dae_.first_point(); j < dae_.first_point() + dae_.points(); ++j) {
+      (void)SolvePoint(j, 0.0);
+    }
     dae_.DifferentialSlopes(y, yp);
     if (dae_.AlgebraicSlopes(y, yp) != 0) FailIda("AlgebraicSlopes", IDA_RES_FAIL, 0.0);
     ReInit();
@@ -295,6 +336,14 @@ PointValues IdaEngine::Advance(const MixerInputs& in) {
   if (IDAGetCurrentStep(mem_.get(), &h_next) == IDA_SUCCESS) next_step_s_ = h_next;
 
   const std::span<const double> y = Span(y_.get());
+  if (dae_.outlet_integral()) {
+    auto q = [&](VesselComponent c) { return y[dae_.OutletIntegralIndex(c)]; };
+    outlet_integral_.composition = {.weak_acid = q(VesselComponent::kWeakAcid),
+                                    .strong_acid = q(VesselComponent::kStrongAcid),
+                                    .salt = q(VesselComponent::kSalt),
+                                    .base = q(VesselComponent::kBase)};
+    outlet_integral_.temperature_k = q(VesselComponent::kTemperature);
+  }
   PlantState s = dae_.State(y);
   if (!params_.blender) s.blender = state_.blender;  // no blender: left as it was
   state_ = s;
@@ -305,7 +354,9 @@ PointValues IdaEngine::Advance(const MixerInputs& in) {
   const std::size_t points = params_.blender ? 4 : 3;
   std::array<double, 4> ph{kNaN, kNaN, kNaN, kNaN};
   for (std::size_t j = 0; j < points; ++j) {
-    ph[j] = dae_.points() > 0 ? dae_.Ph(j, y) : SolvePoint(j, params_.dt_s);
+    ph[j] = j == 0                 ? influent_ph_
+            : dae_.HasAlgebraic(j) ? dae_.Ph(j, y)
+                                   : SolvePoint(j, params_.dt_s);
   }
   out.ph = {ph[0], ph[1], ph[2]};
   if (params_.blender) {

@@ -1,8 +1,9 @@
 // The `ida` engine: the plant (both mixers and the optional blender) as one index-1 DAE,
 // integrated by SUNDIALS IDA over each sample with the inputs held constant (mixer_dae.hpp).
 // Differential unknowns: the reaction invariants and temperature of each vessel; algebraic:
-// the pH of each measured point, the influent's included. The pH the engine reports is
-// IDA's algebraic component at the sample's stop time.
+// the pH of the midpoint, the effluent (and the blender). The pH the engine reports is IDA's
+// algebraic component at the sample's stop time; the influent's, constant over a sample, is
+// one scalar solve per sample, outside the DAE.
 //
 // Every sample is a restart [SPEC 1.2]: the inputs and dG jump there, so the algebraic
 // part is inconsistent too, not only y'. Each Step makes (y, y') consistent as
@@ -42,6 +43,9 @@ class IdaEngine final : public PlantEngine {
   std::string name() const override { return "ida"; }
   const IdaOptions& options() const { return options_; }
   const MixerDae& dae() const { return dae_; }
+  //! The outlet's state integrated over the last sample [mol s/L], [K s]
+  //! (IdaOptions::outlet_integral; zero without it).
+  const MixerState& outlet_integral() const { return outlet_integral_; }
 
  private:
   //! One sample: restart, integrate to the stop time dt, report the algebraic pH there.
@@ -61,6 +65,8 @@ class IdaEngine final : public PlantEngine {
                               N_Vector tmp1,
                               N_Vector tmp2,
                               N_Vector tmp3) noexcept;
+  // IDA's error weights (IDAWFtolerances): 1 / (rel_i |y_i| + atol_i).
+  static int WeightsCallback(N_Vector y, N_Vector ewt, void* self) noexcept;
   static void ErrorHandler(
       int error_code, const char* module, const char* function, char* msg, void* self) noexcept;
 
@@ -90,7 +96,10 @@ class IdaEngine final : public PlantEngine {
   EngineStats stats_;
   long long sample_ = 0;
   double next_step_s_ = 0.0;        // IDA's next step at the last stop time; 0: none yet
-  std::array<double, 4> ph_guess_;  // kAfterwards: each point's previous pH
+  std::array<double, 4> ph_guess_;  // each point's previous scalar pH (the influent's, kAfterwards)
+  MixerState outlet_integral_{};
+  double influent_ph_ = 0.0;  // the sample's influent pH (outside the DAE)
+  std::vector<double> rel_;   // each component's relative tolerance [-]
   std::vector<double> saved_y_, saved_yp_, work_;
   std::string last_message_;  // IDA's last error message
 

@@ -20,6 +20,10 @@ std::optional<std::string> Validate(const IdaOptions& o) {
       !atol(o.atol_temperature, "temperatures", "K") || !atol(o.atol_ph, "pH", "pH")) {
     return os.str();
   }
+  if (!(o.eta_max > 1.0) || !std::isfinite(o.eta_max)) {
+    os << "IDA eta_max " << o.eta_max << " must be finite and > 1";
+    return os.str();
+  }
   if (o.max_order < 1 || o.max_order > 5) {
     os << "IDA maximum order " << o.max_order << " must be 1 to 5 (BDF)";
     return os.str();

@@ -66,23 +66,35 @@ inline constexpr NameTable<IdaInitialStep> kIdaInitialStepNames{
      {IdaInitialStep::kLast, "last"},
      {IdaInitialStep::kIda, "ida"}}};
 
-//! The dense direct solver of IDA's Newton iteration matrix.
+//! The direct solver of IDA's Newton iteration matrix.
 enum class IdaLinearSolver {
-  kEigen,  //!< Eigen's partial-pivot LU (eigen_linear_solver.hpp), built with pmbc's flags; the
-           //!< default
+  //! Forward substitution over the matrix's diagonal blocks (triangular_linear_solver.hpp): the
+  //! plant's iteration matrix is block lower triangular (docs/engines.md 5.1). The default.
+  kBlockTriangular,
+  kEigen,  //!< Eigen's dense partial-pivot LU (eigen_linear_solver.hpp), built with pmbc's flags
   kSundialsDense,  //!< SUNDIALS's SUNLinSol_Dense (as the platform's library was built)
 };
 inline constexpr NameTable<IdaLinearSolver> kIdaLinearSolverNames{
-    {{IdaLinearSolver::kEigen, "eigen"}, {IdaLinearSolver::kSundialsDense, "dense"}}};
+    {{IdaLinearSolver::kBlockTriangular, "triangular"},
+     {IdaLinearSolver::kEigen, "eigen"},
+     {IdaLinearSolver::kSundialsDense, "dense"}}};
 
 //! Settings of the ida engine. Tolerances: IDA's weights are 1 / (rtol |y_i| + atol_i).
 struct IdaOptions {
-  double rtol = 1e-7;  //!< relative tolerance of every component [-]
+  double rtol = 1e-5;  //!< relative tolerance of every component ([H+] for the pH) [-]
   double atol_concentration =
       1e-12;                       //!< absolute tolerance of the invariants (and x, delta) [mol/L]
   double atol_temperature = 1e-6;  //!< absolute tolerance of the temperatures [K]
   double atol_ph = 1e-8;           //!< absolute tolerance of the pH components [pH]
-  int max_order = 5;               //!< BDF order cap, 1..5 (IDASetMaxOrd) [-]
+  //! The pH's weight is absolute, 1 / (rtol / ln 10 + atol_ph) (IDAWFtolerances): the pH is
+  //! already logarithmic, an error e in it is a relative error ln(10) e of [H+], so rtol applies
+  //! to [H+]. false: IDA's 1 / (rtol |pH| + atol_ph), which tightens an acid stream's pH 7-fold
+  //! less than a neutral one's for no reason (docs/engines.md 5.5).
+  bool ph_absolute_tolerance = true;
+  //! The largest step growth factor after a successful step (IDASetEtaMax) [-]; IDA's own is 2.
+  //! Below 2 IDA does not try to double a step it cannot keep (the trap of docs/engines.md 5.4).
+  double eta_max = 2.0;
+  int max_order = 5;  //!< BDF order cap, 1..5 (IDASetMaxOrd) [-]
   //! Step cap (IDASetMaxStep) [s]; infinity: none but the sample (the stop time bounds it).
   double max_step_s = std::numeric_limits<double>::infinity();
   //! Steps per sample before IDA_TOO_MUCH_WORK (IDASetMaxNumSteps) [-]. IDA's default, 500,
@@ -96,7 +108,7 @@ struct IdaOptions {
   //! stops when its estimated error is below this in the error norm [-] (IDA's default 0.33).
   double nonlinear_convergence_coefficient = 0.33;
   IdaFormulation formulation = IdaFormulation::kPhLogRatio;
-  IdaLinearSolver linear_solver = IdaLinearSolver::kEigen;
+  IdaLinearSolver linear_solver = IdaLinearSolver::kBlockTriangular;
   //! The serial N_Vector's arithmetic from pmbc's build (fast_nvector.hpp) instead of the
   //! platform library's; the same operations, faster where the library is unoptimised.
   bool fast_vector_ops = true;
@@ -104,6 +116,10 @@ struct IdaOptions {
   IdaRestart restart = IdaRestart::kScalar;
   IdaInitialStep initial_step = IdaInitialStep::kCurvature;
   double initial_step_safety = 0.5;  //!< kCurvature: the factor on sqrt(2 / ||y''||) [-]
+  //! The outlet's invariants and temperature integrated over each sample as five more
+  //! differential unknowns (MixerDae's outlet integral; IdaEngine::outlet_integral()), for a
+  //! mass balance of the engine. Off by default: they enter the error test.
+  bool outlet_integral = false;
   //! The algebraic guess of the very first restart [pH]; none: the scalar solve of the initial
   //! state (every later restart starts from the previous pH). For tests of IDACalcIC.
   std::optional<double> initial_ph_guess;

@@ -24,8 +24,11 @@ std::size_t VesselOfPoint(std::size_t point) { return point - 1; }
 
 }  // namespace
 
-MixerDae::MixerDae(const PlantParams& p, IdaFormulation formulation, IdaAlgebra algebra)
-    : params_(p), formulation_(formulation) {
+MixerDae::MixerDae(const PlantParams& p,
+                   IdaFormulation formulation,
+                   IdaAlgebra algebra,
+                   bool outlet_integral)
+    : params_(p), formulation_(formulation), outlet_integral_(outlet_integral) {
   if (!(p.mixer_volume_l > 0.0) || !std::isfinite(p.mixer_volume_l)) {
     throw std::invalid_argument("MixerDae: the mixer volume must be > 0 L");
   }
@@ -37,7 +40,7 @@ MixerDae::MixerDae(const PlantParams& p, IdaFormulation formulation, IdaAlgebra 
     points_ = 0;
     per_point_ = 0;
   } else {
-    points_ = vessels_ + 1;
+    points_ = vessels_;  // midpoint, effluent (, blender): the influent is outside
     per_point_ = formulation == IdaFormulation::kXDelta ? 2 : 1;
   }
   size_ = differential_size() + points_ * per_point_;
@@ -52,7 +55,9 @@ MixerDae::Constants MixerDae::ConstantsAt(double temperature_k) const {
   k.dka_dt = k.ka * dg / (kGasConstant * t * t);
   // Kw = 10^-(C1 + C2 T + C3 T^2) [W89 App. A];  dKw/dT = -ln(10) (C2 + 2 C3 T) Kw
   const WaterCoefficients w;
-  k.kw = WaterIonProduct(t, w);
+  // As WaterIonProduct, by exp rather than the listing's pow (to a few ulp; several times
+  // cheaper, and IDA evaluates it at every residual).
+  k.kw = std::exp(-kLn10 * (w.c1 + w.c2 * t + w.c3 * (t * t)));
   k.dkw_dt = -kLn10 * (w.c2 + 2.0 * w.c3 * t) * k.kw;
   return k;
 }
@@ -191,9 +196,13 @@ int MixerDae::Residual(double /*t*/,
       const std::size_t i3 = Index(2, static_cast<VesselComponent>(c));
       r[i3] = yp[i3] - (k3_ * y[i2] - k3_ * y[i3]);
     }
+    if (outlet_integral_) {
+      const std::size_t q = OutletIntegralIndex(static_cast<VesselComponent>(c));
+      r[q] = yp[q] - y[Index(vessels_ - 1, static_cast<VesselComponent>(c))];  // Q' = c_outlet
+    }
   }
   PointRow row;
-  for (std::size_t j = 0; j < points_; ++j) {
+  for (std::size_t j = first_point(); j < first_point() + points_; ++j) {
     if (!EvaluatePoint(j, y, false, row)) return 1;
     const std::size_t a = AlgebraicIndex(j);
     for (std::size_t m = 0; m < per_point_; ++m) r[a + m] = row.r[m];
@@ -217,14 +226,18 @@ int MixerDae::Jacobian(double cj, std::span<const double> y, std::span<double> j
       at(i3, i3) = cj + k3_;
       at(i3, i2) = -k3_;
     }
+    if (outlet_integral_) {
+      const std::size_t q = OutletIntegralIndex(static_cast<VesselComponent>(c));
+      at(q, q) = cj;
+      at(q, Index(vessels_ - 1, static_cast<VesselComponent>(c))) = -1.0;
+    }
   }
   PointRow row;
-  for (std::size_t j = 0; j < points_; ++j) {
+  for (std::size_t j = first_point(); j < first_point() + points_; ++j) {
     if (!EvaluatePoint(j, y, true, row)) return 1;
     const std::size_t a = AlgebraicIndex(j);
     for (std::size_t m = 0; m < per_point_; ++m) {
       for (std::size_t q = 0; q < per_point_; ++q) at(a + m, a + q) = row.d_alg[m][q];
-      if (j == 0) continue;  // the influent's stream is an input, not an unknown
       const std::size_t v = VesselOfPoint(j);
       for (std::size_t c = 0; c < kComponents; ++c) {
         at(a + m, Index(v, static_cast<VesselComponent>(c))) = row.d_vessel[m][c];
@@ -232,6 +245,12 @@ int MixerDae::Jacobian(double cj, std::span<const double> y, std::span<double> j
     }
   }
   return 0;
+}
+
+std::vector<std::size_t> MixerDae::DiagonalBlocks() const {
+  std::vector<std::size_t> blocks(differential_size(), 1);
+  blocks.insert(blocks.end(), points_, per_point_);
+  return blocks;
 }
 
 void MixerDae::DifferentialId(std::span<double> id) const {
@@ -303,17 +322,17 @@ void MixerDae::DifferentialSlopes(std::span<const double> y, std::span<double> y
       const std::size_t i3 = Index(2, static_cast<VesselComponent>(c));
       yp[i3] = k3_ * y[i2] - k3_ * y[i3];
     }
+    if (outlet_integral_) {
+      yp[OutletIntegralIndex(static_cast<VesselComponent>(c))] =
+          y[Index(vessels_ - 1, static_cast<VesselComponent>(c))];
+    }
   }
 }
 
 int MixerDae::AlgebraicSlopes(std::span<const double> y, std::span<double> yp) const {
   PointRow row;
-  for (std::size_t j = 0; j < points_; ++j) {
+  for (std::size_t j = first_point(); j < first_point() + points_; ++j) {
     const std::size_t a = AlgebraicIndex(j);
-    if (j == 0) {  // the influent is constant over the sample
-      for (std::size_t m = 0; m < per_point_; ++m) yp[a + m] = 0.0;
-      continue;
-    }
     if (!EvaluatePoint(j, y, true, row)) return 1;
     const std::size_t v = VesselOfPoint(j);
     // dr/dy_a y'_a = -dr/dy_d y'_d  [IDA Eq. 6]
@@ -350,6 +369,10 @@ int MixerDae::SecondDerivatives(std::span<const double> y,
     if (vessels_ == 3) {
       const std::size_t i3 = Index(2, static_cast<VesselComponent>(c));
       ypp[i3] = k3_ * yp[i2] - k3_ * yp[i3];
+    }
+    if (outlet_integral_) {
+      ypp[OutletIntegralIndex(static_cast<VesselComponent>(c))] =
+          yp[Index(vessels_ - 1, static_cast<VesselComponent>(c))];
     }
   }
   if (points_ == 0) return 0;

@@ -4,11 +4,10 @@
 //
 // Unknowns y, in this order (docs/engines.md, section 5):
 //   per vessel v (mixer 1, mixer 2, blender): beta_v, alpha_v, gamma_v, eps_v, T_v   differential
-//   per point j (influent, midpoint, effluent, blender): p_j = pH_j                    algebraic
+//   per point j (midpoint, effluent, blender): p_j = pH_j                              algebraic
 //     (formulation x-delta: x_j, delta_j instead of p_j)
-// The influent point is inside the DAE although it has no dynamics: its equilibrium is an
-// algebraic equation in the sample's (constant) influent, so IDA's corrector solves it too and
-// every reported pH is an algebraic component of IDA.
+// The influent point (0) is outside the DAE: its stream is the sample's input, constant over the
+// sample, so its pH is one scalar solve per sample (ida_engine.cpp), not an unknown of IDA.
 //
 // Balances, per invariant or temperature c of each vessel, rates [1/s] and sources of the
 // sample (as [EX Eq. 1], flows per minute):                                      [IDA Eq. 1]
@@ -29,6 +28,7 @@
 #include <array>
 #include <cstddef>
 #include <span>
+#include <vector>
 
 #include "model/equilibrium.hpp"
 #include "model/ida_options.hpp"
@@ -57,21 +57,43 @@ class MixerDae {
   //! The DAE of the plant `p` (two mixers, and the blender when p.blender) with the
   //! algebraic unknowns of `formulation`; with IdaAlgebra::kAfterwards it has no algebraic
   //! part (an ODE). Throws std::invalid_argument on a non-positive volume.
-  MixerDae(const PlantParams& p, IdaFormulation formulation, IdaAlgebra algebra);
+  //! With `outlet_integral`, five more differential unknowns after the vessels' hold the
+  //! outlet vessel's (mixer 2's, or the blender's) invariants and temperature integrated over
+  //! the sample, Q_c' = c_outlet [mol s/L], [K s]: the outflow for a mass balance.
+  MixerDae(const PlantParams& p,
+           IdaFormulation formulation,
+           IdaAlgebra algebra,
+           bool outlet_integral = false);
 
   std::size_t size() const { return size_; }        //!< unknowns [-]
   std::size_t vessels() const { return vessels_; }  //!< 2, or 3 with a blender [-]
   std::size_t points() const { return points_; }    //!< points with algebraic unknowns [-]
+  //! The first point with algebraic unknowns: 1 (the influent, point 0, is never in the DAE).
+  std::size_t first_point() const { return 1; }
+  //! Whether point j (0..3) has algebraic unknowns in y.
+  bool HasAlgebraic(std::size_t point) const {
+    return point >= first_point() && point < first_point() + points_;
+  }
+  //! The sizes of the iteration matrix's diagonal blocks, in order: 1 per differential unknown,
+  //! then unknowns_per_point() per point. Above them the matrix is zero [IDA Eq. 5].
+  std::vector<std::size_t> DiagonalBlocks() const;
   std::size_t unknowns_per_point() const { return per_point_; }  //!< 1 (pH), 2 (x, delta) or 0
-  std::size_t differential_size() const { return kComponents * vessels_; }
+  std::size_t differential_size() const {
+    return kComponents * (outlet_integral_ ? vessels_ + 1 : vessels_);
+  }
+  bool outlet_integral() const { return outlet_integral_; }
+  //! Index in y of the outlet integral of component c (outlet_integral()).
+  std::size_t OutletIntegralIndex(VesselComponent c) const {
+    return kComponents * vessels_ + static_cast<std::size_t>(c);
+  }
   IdaFormulation formulation() const { return formulation_; }
   //! Index in y of vessel v's component c (v = 0 mixer 1, 1 mixer 2, 2 blender).
   std::size_t Index(std::size_t vessel, VesselComponent c) const {
     return kComponents * vessel + static_cast<std::size_t>(c);
   }
-  //! Index in y of point j's first algebraic unknown (j < points()).
+  //! Index in y of point j's first algebraic unknown (HasAlgebraic(j)).
   std::size_t AlgebraicIndex(std::size_t point) const {
-    return differential_size() + per_point_ * point;
+    return differential_size() + per_point_ * (point - first_point());
   }
 
   //! The sample's inputs, held constant until the next call (rates, sources, dG, influent).
@@ -158,6 +180,7 @@ class MixerDae {
   std::size_t vessels_ = 2;
   std::size_t points_ = 0;
   std::size_t per_point_ = 1;
+  bool outlet_integral_ = false;
   std::size_t size_ = 0;
   MixerInputs inputs_;
   double k1_ = 0.0, k2_ = 0.0, k3_ = 0.0;  // outflow rates [1/s]

@@ -298,8 +298,8 @@ void AddPlantKeys(std::vector<Key>& k) {
   k.push_back(Num("ida",
                   "rtol",
                   "-",
-                  ida_src + ": 1e-7 replays the step inputs within 1e-3 pH",
-                  "relative tolerance of every component",
+                  ida_src + ": 1e-5 replays the step inputs within 1e-3 pH",
+                  "relative tolerance of every component ([H+] for the pH)",
                   1e-15,
                   1e-2,
                   [ida](Scenario& s) -> double& { return ida(s).rtol; }));

@@ -24,7 +24,7 @@ TEST(IdaClosedLoop, StepScenarioRunsToTheEndOverTheThesisSeedsLikeTheExactEngine
   // quarter of the exact engine's, the level rule of the other engine tests. The ida engine
   // replays the exact one to 2e-4 pH (ida_engine_test), so the runs should agree closely.
   constexpr double kIaeMin = 200.0, kIaeMax = 1500.0;  // [pH s]
-  constexpr double kLevelTol = 0.25;
+  constexpr double kLevelTol = 1e-3;  // they agree to about 3e-5 (docs/engines.md 5.6)
   double ida = 0.0, exact = 0.0;
   for (std::int64_t seed : {747, 137, 274, 3117}) {
     const ClosedLoopSummary s = RunSummary(seed, model::EngineKind::kIda);

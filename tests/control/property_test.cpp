@@ -124,11 +124,12 @@ TEST(Properties, RandomScenariosRunToTheEndOnTheThesisEngineWithTheRobustEquilib
 }
 
 TEST(Properties, RandomScenariosRunToTheEndOnTheIdaEngineWithTheChargeBalanceHeld) {
-  // IDA's pH is its corrector's, accepted within the error weights 1 / (rtol |pH| + atol_ph):
-  // |d pH| <= 1e-7 x 14 + 1e-8, so [H+] within ln(10) x 1.41e-6 = 3.3e-6 relative, and
-  // |F| / scale <= |dh| / h (each term of F changes by at most its size times |dh| / h).
-  constexpr double kIdaBalanceRelTol = 3.3e-6;
-  // IDA costs about 30 times the exact engine: half the scenarios, of 150 s each (750 passes).
+  // IDA's pH is its corrector's, accepted within the pH's absolute error weight
+  // 1 / (rtol / ln 10 + atol_ph): |d pH| <= 1e-5 / ln 10 + 1e-8, so [H+] within
+  // 1e-5 + ln(10) 1e-8 = 1.0023e-5 relative, and |F| / scale <= |dh| / h (each term of F
+  // changes by at most its size times |dh| / h).
+  constexpr double kIdaBalanceRelTol = 1.0023e-5;
+  // IDA costs about 12 times the exact engine: half the scenarios, of 150 s each (750 passes).
   double worst = 0.0;
   for (int k = 0; k < kScenarios; k += 2) {
     worst = std::max(worst,

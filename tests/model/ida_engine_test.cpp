@@ -18,6 +18,7 @@
 
 #include "control/closed_loop.hpp"
 #include "model/exact_engine.hpp"
+#include "model/mass_balance.hpp"
 #include "model/random.hpp"
 #include "model/replay.hpp"
 
@@ -101,8 +102,8 @@ const Errors& Cached(double rtol, bool ph_in) {
 }
 
 TEST(IdaEngine, DefaultsReplayTheStepInputsWithinAThousandthOfAPhAtEveryPoint) {
-  // The issue's requirement for the default rtol 1e-7 with the pH in the error test
-  // (measured: influent 1e-12, midpoint 2.2e-6, effluent 2.0e-4).
+  // The issue's requirement for the default rtol 1e-5 with the pH in the error test, its
+  // weight absolute (measured: influent 0, outside the DAE; midpoint 1.6e-5, effluent 6.6e-4).
   constexpr double kDefaultTol = 1e-3;  // [pH]
   const Errors& e = Cached(IdaOptions{}.rtol, true);
   EXPECT_LE(e.max[0], kDefaultTol);
@@ -118,8 +119,8 @@ TEST(IdaEngine, MeetsTheIssuesEffluentAccuracyWithThePhInAndOutOfTheErrorTest) {
   EXPECT_LE(Cached(1e-6, true).max[2], kLooseTol);
   EXPECT_LE(Cached(1e-10, false).max[2], kTightTol);
   EXPECT_LE(Cached(1e-10, true).max[2], kTightTol);
-  // The influent (no dynamics) and the midpoint are reported too: the influent is only the
-  // corrector's convergence of a constant, the midpoint is better buffered than the effluent.
+  // The influent (no dynamics) and the midpoint are reported too: the influent is the scalar
+  // solve of a constant outside the DAE, the midpoint is better buffered than the effluent.
   for (const auto& [rtol, in] :
        {std::pair{1e-6, true}, std::pair{1e-10, false}, std::pair{1e-10, true}}) {
     EXPECT_LE(Cached(rtol, in).max[0], 1e-9) << rtol << in;
@@ -128,9 +129,10 @@ TEST(IdaEngine, MeetsTheIssuesEffluentAccuracyWithThePhInAndOutOfTheErrorTest) {
 }
 
 TEST(IdaEngine, EffluentErrorFallsWithRtol) {
-  // pH in the error test: 8.9e-4, 4.6e-5, 4.2e-6 at rtol 1e-6, 1e-8, 1e-10 when written;
-  // each hundredfold cut of rtol at least quarters the error.
-  constexpr double kMinRatio = 4.0;
+  // pH in the error test (its weight absolute): 1.6e-4, 1.6e-5, 4.0e-6 at rtol 1e-6, 1e-8,
+  // 1e-10 (before issue 21, with the relative weight, 8.9e-4, 4.6e-5, 4.2e-6); each hundredfold
+  // cut of rtol at least thirds the error (the last ratio is 4.0, near the floor of 5.4).
+  constexpr double kMinRatio = 3.0;
   const double e6 = Cached(1e-6, true).max[2];
   const double e8 = Cached(1e-8, true).max[2];
   const double e10 = Cached(1e-10, true).max[2];
@@ -163,8 +165,13 @@ TEST(IdaEngine, CountersAccumulateAcrossRestarts) {
 }
 
 TEST(IdaEngine, BlenderPhMatchesTheExactEngine) {
-  // The blender's residence time is 100 s, its pH smooth (measured 7.6e-6; effluent 1.7e-4).
+  // The blender's residence time is 100 s and its stream near neutral, where the titration
+  // curve is steep: its pH carries the integration error of 500 samples, so it needs a tighter
+  // rtol than the default 1e-5 (there: blender 3.6e-3, effluent 1.1e-3; docs/engines.md 5.5).
+  // At rtol 1e-7 (the default before issue 21; measured: blender 8.2e-5, effluent 3.7e-5;
+  // before issue 21 blender 7.6e-6, effluent 1.7e-4).
   IdaOptions o;
+  o.rtol = 1e-7;
   const Errors e = IdaErrors(o, true);
   EXPECT_LE(e.max[2], 1e-3);
   EXPECT_LE(e.max[3], 1e-4);
@@ -281,7 +288,7 @@ TEST(IdaEngine, ManyEnginesAreBuiltAndFreedWithoutLeaks) {
   // this that construction and destruction work in any order and with either linear solver.
   for (int i = 0; i < 50; ++i) {
     IdaOptions o;
-    o.linear_solver = i % 2 == 0 ? IdaLinearSolver::kEigen : IdaLinearSolver::kSundialsDense;
+    o.linear_solver = static_cast<IdaLinearSolver>(i % 3);
     o.fast_vector_ops = i % 3 != 0;
     o.formulation = i % 5 == 0 ? IdaFormulation::kXDelta : IdaFormulation::kPhLogRatio;
     auto a = std::make_unique<IdaEngine>(Plant(i % 4 == 0), ListingInitialState(), o);
@@ -296,19 +303,55 @@ TEST(IdaEngine, EveryLinearSolverAndVectorBuildGivesTheSameReplay) {
   // Eigen's LU and project-built vector operations round differently from SUNDIALS's, nothing
   // more: the first 400 samples agree to 1e-9 pH.
   const std::vector<MixerInputs> in(StepInputs().begin(), StepInputs().begin() + 400);
-  IdaOptions fast;
+  IdaOptions fast;  // the block-triangular substitution
+  IdaOptions eigen;
+  eigen.linear_solver = IdaLinearSolver::kEigen;
   IdaOptions slow;
   slow.linear_solver = IdaLinearSolver::kSundialsDense;
   slow.fast_vector_ops = false;
-  EngineOptions a, b;
+  EngineOptions a, b, c;
   a.ida = fast;
   b.ida = slow;
+  c.ida = eigen;
   const ReplayResult ra = Replay(in, EngineKind::kIda, PlantParams{}, ListingInitialState(), a);
   const ReplayResult rb = Replay(in, EngineKind::kIda, PlantParams{}, ListingInitialState(), b);
+  const ReplayResult rc = Replay(in, EngineKind::kIda, PlantParams{}, ListingInitialState(), c);
   for (std::size_t i = 0; i < in.size(); ++i) {
     for (std::size_t k = 0; k < 3; ++k) {
       EXPECT_NEAR(ra.passes[i].values.ph[k], rb.passes[i].values.ph[k], 1e-9) << i << " " << k;
+      EXPECT_NEAR(ra.passes[i].values.ph[k], rc.passes[i].values.ph[k], 1e-9) << i << " " << k;
     }
+  }
+}
+
+TEST(IdaEngine, ConservesMatterWithinItsToleranceByTheIntegratedOutflow) {
+  // The outlet integrated as five more differential unknowns (IdaOptions::outlet_integral):
+  // in - out - accumulation of each conserved quantity over the first 2000 samples of the step
+  // inputs, at rtol 1e-10. Every term is IDA's own, so the residual is the integration error
+  // of IDA's balances: at most 1e-9 of the throughput (a lost term is 1e-3 or more).
+  constexpr double kRelTol = 1e-9;
+  const std::vector<MixerInputs> in(StepInputs().begin(), StepInputs().begin() + 2000);
+  for (bool blender : {false, true}) {
+    IdaOptions o;
+    o.rtol = 1e-10;
+    o.outlet_integral = true;
+    const PlantParams p = Plant(blender);
+    IdaEngine engine(p, ListingInitialState(), o);
+    PlantBalance b;
+    double worst = 0.0;
+    for (const MixerInputs& x : in) {
+      const PlantState before = engine.state();
+      (void)engine.Step(x);
+      AddPass(b, x, p, before, engine.state(), engine.outlet_integral());
+    }
+    for (std::size_t q = 0; q < kConservedCount; ++q) {
+      const auto c = static_cast<Conserved>(q);
+      worst = std::max(worst, std::abs(b.Residual(c)) / b.Scale(c));
+      EXPECT_LE(std::abs(b.Residual(c)), kRelTol * b.Scale(c))
+          << "quantity " << q << ", blender " << blender;
+    }
+    std::cout << "ida mass balance, rtol 1e-10, blender " << blender << ": worst residual " << worst
+              << " of the throughput\n";
   }
 }
 
@@ -316,6 +359,7 @@ TEST(IdaEngine, TheAblationSolvesThePhAfterAnOdeInIda) {
   // IDA on the balances alone, SolveSpeciation afterwards: no algebraic components, the
   // speciation counted; close to the exact engine over the first 400 samples.
   IdaOptions o;
+  o.rtol = 1e-7;  // the ablation is 100 times less accurate than the DAE at equal rtol (5.4)
   o.algebra = IdaAlgebra::kAfterwards;
   EngineOptions eo;
   eo.ida = o;

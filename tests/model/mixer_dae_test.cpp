@@ -39,7 +39,7 @@ MixerInputs SomeInputs() {
 std::vector<double> ConsistentState(const MixerDae& dae, const PlantState& s) {
   std::vector<double> y(dae.size(), 0.0);
   dae.SetState(s, y);
-  for (std::size_t j = 0; j < dae.points(); ++j) {
+  for (std::size_t j = dae.first_point(); j < dae.first_point() + dae.points(); ++j) {
     const SpeciationResult r = SolveSpeciation(
         dae.PointComposition(j, y), dae.dg_cal_per_mol(), dae.PointTemperature(j, y));
     dae.SetAlgebraic(j, r, y);
@@ -62,16 +62,19 @@ TEST(MixerDae, LayoutHasFiveDifferentialUnknownsPerVesselAndThePointsAfterThem) 
   const PlantParams p;
   PlantParams pb;
   pb.blender = true;
-  EXPECT_EQ(MixerDae(p, IdaFormulation::kPhLogRatio, IdaAlgebra::kInDae).size(), 13u);
-  EXPECT_EQ(MixerDae(pb, IdaFormulation::kPhLogRatio, IdaAlgebra::kInDae).size(), 19u);
-  EXPECT_EQ(MixerDae(p, IdaFormulation::kXDelta, IdaAlgebra::kInDae).size(), 16u);
-  EXPECT_EQ(MixerDae(pb, IdaFormulation::kXDelta, IdaAlgebra::kInDae).size(), 23u);
+  EXPECT_EQ(MixerDae(p, IdaFormulation::kPhLogRatio, IdaAlgebra::kInDae).size(), 12u);
+  EXPECT_EQ(MixerDae(pb, IdaFormulation::kPhLogRatio, IdaAlgebra::kInDae).size(), 18u);
+  EXPECT_EQ(MixerDae(p, IdaFormulation::kXDelta, IdaAlgebra::kInDae).size(), 14u);
+  EXPECT_EQ(MixerDae(pb, IdaFormulation::kXDelta, IdaAlgebra::kInDae).size(), 21u);
   const MixerDae ode(p, IdaFormulation::kPhLogRatio, IdaAlgebra::kAfterwards);
   EXPECT_EQ(ode.size(), 10u);
   EXPECT_EQ(ode.points(), 0u);
   const MixerDae d(pb, IdaFormulation::kPhLogRatio, IdaAlgebra::kInDae);
   EXPECT_EQ(d.Index(1, VesselComponent::kBase), 8u);
-  EXPECT_EQ(d.AlgebraicIndex(0), 15u);  // the influent's pH follows the 15 differential unknowns
+  EXPECT_FALSE(d.HasAlgebraic(0));  // the influent's pH is outside the DAE
+  EXPECT_TRUE(d.HasAlgebraic(3));
+  EXPECT_EQ(d.AlgebraicIndex(1), 15u);  // the midpoint's pH follows the 15 differential unknowns
+  EXPECT_EQ(d.DiagonalBlocks().size(), 18u);
   std::vector<double> id(d.size());
   d.DifferentialId(id);
   EXPECT_EQ(std::count(id.begin(), id.end(), 1.0), 15);
@@ -101,7 +104,7 @@ TEST(MixerDae, ResidualVanishesAtTheEquilibriumWithTheBalancesSlopes) {
       }
       // The reported pH is the speciation's. x-delta forms [H+] = alpha + x + delta, which
       // cancels digits in base: its pH is good to 4 u (alpha + |x| + |delta|) / (H ln 10).
-      for (std::size_t j = 0; j < dae.points(); ++j) {
+      for (std::size_t j = dae.first_point(); j < dae.first_point() + dae.points(); ++j) {
         const SpeciationResult sp = SolveSpeciation(
             dae.PointComposition(j, y), dae.dg_cal_per_mol(), dae.PointTemperature(j, y));
         double tol = 1e-10;
@@ -153,7 +156,8 @@ std::vector<double> FiniteDifferenceJacobian(const MixerDae& dae,
     if (dae.formulation() == IdaFormulation::kXDelta && k >= dae.differential_size()) {
       // x and delta: a quarter of the point's [H+], so that H = alpha + x + delta stays > 0;
       // f1 and f2 are quadratic in (x, delta), so the central difference is exact there.
-      const std::size_t point = (k - dae.differential_size()) / dae.unknowns_per_point();
+      const std::size_t point =
+          dae.first_point() + (k - dae.differential_size()) / dae.unknowns_per_point();
       h = 0.25 * std::pow(10.0, -dae.Ph(point, y));
     }
     std::vector<double> a = y, b = y, ap = yp, bp = yp;
@@ -240,7 +244,6 @@ TEST(MixerDae, AlgebraicSlopesAreTheTimeDerivativeOfTheEquilibriumPh) {
     std::vector<double> yp(dae.size(), 0.0);
     dae.DifferentialSlopes(y, yp);
     ASSERT_EQ(dae.AlgebraicSlopes(y, yp), 0);
-    EXPECT_EQ(yp[dae.AlgebraicIndex(0)], 0.0);  // the influent is constant over a sample
     PlantParams step = p;
     step.dt_s = 1e-5;
     PlantState s1 = s;
@@ -250,7 +253,7 @@ TEST(MixerDae, AlgebraicSlopesAreTheTimeDerivativeOfTheEquilibriumPh) {
     std::vector<double> y1(dae.size(), 0.0), y2(dae.size(), 0.0);
     dae.SetState(s1, y1);
     dae.SetState(s2, y2);
-    for (std::size_t j = 1; j < dae.points(); ++j) {
+    for (std::size_t j = dae.first_point(); j < dae.first_point() + dae.points(); ++j) {
       auto ph = [&](const std::vector<double>& v) {
         return SolveSpeciation(
                    dae.PointComposition(j, v), dae.dg_cal_per_mol(), dae.PointTemperature(j, v))
@@ -327,10 +330,10 @@ TEST(MixerDae, LogRatioResidualHasTheChargeBalancesSignAndRoot) {
   std::vector<double> y(lr.size(), 0.0), yp(lr.size(), 0.0), r1(lr.size()), r2(lr.size());
   lr.SetState(WideState(), y);
   for (double ph = 0.5; ph < 14.0; ph += 0.25) {
-    for (std::size_t j = 0; j < lr.points(); ++j) y[lr.AlgebraicIndex(j)] = ph;
+    for (std::size_t j = 1; j <= lr.points(); ++j) y[lr.AlgebraicIndex(j)] = ph;
     ASSERT_EQ(lr.Residual(0.0, y, yp, r1), 0);
     ASSERT_EQ(cb.Residual(0.0, y, yp, r2), 0);
-    for (std::size_t j = 0; j < lr.points(); ++j) {
+    for (std::size_t j = 1; j <= lr.points(); ++j) {
       const std::size_t a = lr.AlgebraicIndex(j);
       EXPECT_EQ(std::signbit(r1[a]), std::signbit(r2[a])) << "pH " << ph << " point " << j;
     }

@@ -8,12 +8,14 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 #include <vector>
 
 #include "model/eigen_linear_solver.hpp"
 #include "model/fast_nvector.hpp"
 #include "model/random.hpp"
 #include "model/sundials_raii.hpp"
+#include "model/triangular_linear_solver.hpp"
 
 namespace pmbc::model {
 namespace {
@@ -152,6 +154,58 @@ TEST_F(SundialsExtensions, EigenDenseSolverAgreesWithSunLinSolDenseAndReportsSin
   for (sunindextype i = 0; i < n; ++i) d[i + 4 * n] = 0.0;
   EXPECT_EQ(SUNLinSolSetup(eigen.get(), a.get()), SUNLS_LUFACT_FAIL);
   EXPECT_EQ(SUNLinSolLastFlag(eigen.get()), SUNLS_LUFACT_FAIL);
+}
+
+// The block lower-triangular solver against SUNLinSol_Dense on a matrix of the x-delta layout:
+// 10 unit blocks, then 2 x 2 blocks, zeros above them.
+TEST_F(SundialsExtensions, BlockTriangularSolverAgreesWithSunLinSolDenseAndChecksItsStructure) {
+  Pcg64Random rng(11);
+  constexpr sunindextype n = 14;
+  std::vector<std::size_t> blocks(10, 1);
+  blocks.insert(blocks.end(), 2, 2);
+  std::vector<std::size_t> block_of;
+  for (std::size_t b = 0; b < blocks.size(); ++b) block_of.insert(block_of.end(), blocks[b], b);
+  SunMatrixPtr a(SUNDenseMatrix(n, n, ctx_)), a_copy(SUNDenseMatrix(n, n, ctx_));
+  NVectorPtr b = Vector(n, false, rng), x = Vector(n, false, rng), x_ref = Vector(n, false, rng);
+  double* d = SUNDenseMatrix_Data(a.get());
+  for (sunindextype k = 0; k < n; ++k) {
+    for (sunindextype i = 0; i < n; ++i) {
+      const bool above =
+          block_of[static_cast<std::size_t>(k)] > block_of[static_cast<std::size_t>(i)];
+      d[i + k * n] = above ? 0.0 : rng.Uniform() - 0.5;
+    }
+    d[k + k * n] += 3.0;  // well conditioned
+  }
+  SUNMatCopy(a.get(), a_copy.get());
+  SunLinSolPtr tri = MakeBlockTriangularLinearSolver(ctx_, static_cast<std::size_t>(n), blocks);
+  SunLinSolPtr dense(SUNLinSol_Dense(b.get(), a_copy.get(), ctx_));
+  ASSERT_EQ(SUNLinSolInitialize(tri.get()), SUNLS_SUCCESS);
+  ASSERT_EQ(SUNLinSolInitialize(dense.get()), SUNLS_SUCCESS);
+  ASSERT_EQ(SUNLinSolSetup(tri.get(), a.get()), SUNLS_SUCCESS);
+  ASSERT_EQ(SUNLinSolSetup(dense.get(), a_copy.get()), SUNLS_SUCCESS);
+  ASSERT_EQ(SUNLinSolSolve(tri.get(), a.get(), x.get(), b.get(), 0.0), SUNLS_SUCCESS);
+  ASSERT_EQ(SUNLinSolSolve(dense.get(), a_copy.get(), x_ref.get(), b.get(), 0.0), SUNLS_SUCCESS);
+  for (sunindextype i = 0; i < n; ++i) {
+    EXPECT_NEAR(Span(x.get())[i], Span(x_ref.get())[i], 1e-13) << i;
+  }
+  // x and b as one vector, as IDA passes them.
+  N_VScale(1.0, b.get(), x.get());
+  ASSERT_EQ(SUNLinSolSolve(tri.get(), a.get(), x.get(), x.get(), 0.0), SUNLS_SUCCESS);
+  for (sunindextype i = 0; i < n; ++i) EXPECT_NEAR(Span(x.get())[i], Span(x_ref.get())[i], 1e-13);
+  // A singular 2 x 2 block (its two rows equal) is a recoverable failure.
+  const double saved[2] = {d[11 + 10 * n], d[11 + 11 * n]};
+  d[11 + 10 * n] = d[10 + 10 * n];
+  d[11 + 11 * n] = d[10 + 11 * n];
+  EXPECT_EQ(SUNLinSolSetup(tri.get(), a.get()), SUNLS_LUFACT_FAIL);
+  EXPECT_EQ(SUNLinSolLastFlag(tri.get()), SUNLS_LUFACT_FAIL);
+  d[11 + 10 * n] = saved[0];
+  d[11 + 11 * n] = saved[1];
+  ASSERT_EQ(SUNLinSolSetup(tri.get(), a.get()), SUNLS_SUCCESS);
+  // An entry above the blocks: not the structure promised, an unrecoverable failure.
+  d[3 + 12 * n] = 1e-300;
+  EXPECT_EQ(SUNLinSolSetup(tri.get(), a.get()), SUNLS_PACKAGE_FAIL_UNREC);
+  EXPECT_THROW(MakeBlockTriangularLinearSolver(ctx_, 3, {1, 3}), std::invalid_argument);
+  EXPECT_THROW(MakeBlockTriangularLinearSolver(ctx_, 3, {1, 1}), std::invalid_argument);
 }
 
 }  // namespace
