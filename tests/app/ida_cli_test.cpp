@@ -66,7 +66,7 @@ TEST(IdaCli, RunWritesTheIdaCountersAndTheTimingOnlyWhenAsked) {
   }
   EXPECT_FALSE(s.contains("plant_time_s"));
   EXPECT_FALSE(s.contains("wall_time_s"));
-  EXPECT_EQ(s["settings"]["ida"]["rtol"], 1e-7);
+  EXPECT_EQ(s["settings"]["ida"]["rtol"], 1e-5);
   EXPECT_EQ(s["settings"]["ida"]["ph_error_test"], true);
 
   const auto t = RunPmbc(dir,

@@ -171,7 +171,7 @@ TEST(NameTables, ParsersKeepTheirMessages) {
   EXPECT_EQ(MessageOf(model::ParseIdaRestart, x),
             "unknown IDA restart 'x'; choose scalar, calc-ic-slope or calc-ic");
   EXPECT_EQ(MessageOf(model::ParseIdaLinearSolver, x),
-            "unknown IDA linear solver 'x'; choose eigen or dense");
+            "unknown IDA linear solver 'x'; choose triangular, eigen or dense");
   EXPECT_EQ(MessageOf(model::ParseIdaInitialStep, x),
             "unknown IDA initial step 'x'; choose curvature, last or ida");
   EXPECT_EQ(MessageOf(model::ParseEngineKind, "foo"),
