@@ -3,11 +3,14 @@
 #   make test  installs what is missing, builds, and runs the whole test suite
 #   make bench regenerates benchmarks/RESULTS.md (accuracy and speed of the engines)
 #   make test-mpi  installs OpenMPI when missing, builds pmbc-mpi (build-mpi), runs its tests
+#   make bench-throughput  runs per hour of pmbc batch and pmbc-mpi on 2,000 closed loops
+#   make bench-compare A=<rev> B=<rev>  the Google Benchmarks of two commits, compared
 BUILD_DIR ?= build
 JOBS ?= 2
 CMAKE_FLAGS ?=
 
-.PHONY: all deps deps-mpi fuzz-deps build mpi run test test-mpi bench fuzz format format-check clean
+.PHONY: all deps deps-mpi fuzz-deps bench-deps build mpi run test test-mpi bench bench-throughput \
+	bench-compare fuzz format format-check clean
 
 all: build
 
@@ -29,8 +32,27 @@ test: build
 # The accuracy and speed benchmarks: builds only their targets, runs the work-precision study,
 # the paired closed loops and the Google Benchmarks, and writes benchmarks/RESULTS.md with its
 # plots (benchmarks/img/) from their output (benchmarks/results/). See scripts/bench.sh.
-bench: deps $(BUILD_DIR)/CMakeCache.txt
+bench: bench-deps $(BUILD_DIR)/CMakeCache.txt
 	@bash scripts/bench.sh $(BUILD_DIR) $(JOBS)
+
+# Throughput: the 2,000 thesis-engine closed loops of benchmarks/throughput.toml with pmbc batch
+# --jobs 1 and 2 and pmbc-mpi on 1, 2 and 3 ranks, and one case's pieces (bm_batch); writes
+# benchmarks/results/throughput.csv and bm_batch.json, which `make bench` reports in RESULTS.md.
+# REPEATS runs of each, the fastest kept. See scripts/bench-throughput.sh.
+REPEATS ?= 2
+bench-throughput: mpi $(BUILD_DIR)/CMakeCache.txt
+	@bash scripts/bench-throughput.sh $(BUILD_DIR) $(MPI_BUILD_DIR) $(REPEATS)
+
+# Two commits' Google Benchmarks compared with Debian's libbenchmark-tools (compare.py), each
+# built in a temporary git worktree (build folders and JSON kept in build-compare/<commit>/).
+#   make bench-compare A=main B=HEAD [BENCHMARKS='bm_closed_loop bm_batch'] [REPETITIONS=5]
+BENCHMARKS ?= bm_closed_loop bm_equilibrium bm_estimator bm_batch
+REPETITIONS ?= 5
+bench-deps:
+	@bash scripts/install-deps.sh bench
+
+bench-compare: bench-deps
+	@JOBS=$(JOBS) bash scripts/bench-compare.sh "$(A)" "$(B)" "$(BENCHMARKS)" $(REPETITIONS)
 
 # The MPI runner: a separate Release build with -DPMBC_MPI=ON (no benchmarks), only what
 # its tests need, and only the tests labelled mpi (pmbc-mpi under mpirun against pmbc).

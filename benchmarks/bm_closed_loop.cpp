@@ -1,6 +1,7 @@
 // One 1800 s closed loop of the step scenario, base-case controller, no I/O: the thesis
 // engine (aim, issue 3: under 3 ms on the project's 2-core machine), and each engine
-// (BM_ClosedLoopStepEngine/0 thesis, /1 exact, /2 ida at its defaults).
+// (BM_ClosedLoopStepEngine/0 thesis, /1 exact, /2 ida at its defaults); the thesis engine's
+// also without the engine timer (BM_ClosedLoopStepThesisNoTimer), as the batch runs it.
 //   cmake --build build -j2 && build/benchmarks/bm_closed_loop
 #include <benchmark/benchmark.h>
 
@@ -28,6 +29,22 @@ void BM_ClosedLoopStepThesis(benchmark::State& state) {
   state.counters["passes"] = 8999;
 }
 BENCHMARK(BM_ClosedLoopStepThesis)->Unit(benchmark::kMillisecond);
+
+// The same loop as the batch runs it (batch/runner.cpp): without the engine timer
+// (time_plant = false, plant_time_s 0), two clock reads a pass fewer; the same IAE.
+void BM_ClosedLoopStepThesisNoTimer(benchmark::State& state) {
+  pmbc::control::ClosedLoopOptions options;
+  options.time_plant = false;
+  double iae = 0.0;
+  for (auto _ : state) {
+    pmbc::model::QBasicRandom rng(747.0);
+    iae = pmbc::control::RunClosedLoop(options, rng).iae;
+    const double& sink = iae;
+    benchmark::DoNotOptimize(sink);
+  }
+  state.counters["iae"] = iae;
+}
+BENCHMARK(BM_ClosedLoopStepThesisNoTimer)->Unit(benchmark::kMillisecond);
 
 void BM_ClosedLoopStepThesisComputedSplit(benchmark::State& state) {
   pmbc::control::ClosedLoopOptions options;

@@ -7,7 +7,9 @@
 Reads (all written by scripts/bench.sh): wp_errors.csv, wp_times.csv, order.csv, stability.csv,
 matched.csv, plant.csv (build/benchmarks/accuracy_work_precision), paired_runs.csv,
 paired_diff.csv (accuracy_paired_engines), bm_equilibrium.json, bm_estimator.json,
-bm_closed_loop.json (Google Benchmark, --benchmark_format=json), stages.csv, loadavg_*.txt.
+bm_closed_loop.json (Google Benchmark, --benchmark_format=json), stages.csv, loadavg_*.txt;
+throughput.csv and bm_batch.json (scripts/bench-throughput.sh, make bench-throughput), whose
+section says how to make them when they are absent.
 Every number in RESULTS.md is read from these files or computed from them here; the prose
 only frames them. Exit codes: 0 ok, 2 a missing or malformed input (nothing is written).
 """
@@ -157,6 +159,62 @@ def git_commit(root):
         return c + (" (with uncommitted changes to the sources)" if d else "")
     except OSError:
         return "unknown"
+
+
+def throughput_section(R):
+    """The throughput section: benchmarks/results/throughput.csv and bm_batch.json."""
+    md = ["\n## Throughput of the batch runners\n"]
+    path = os.path.join(R, "throughput.csv")
+    if not os.path.isfile(path):
+        md.append("Not measured in this run: `make bench-throughput` (scripts/bench-throughput.sh) writes "
+                  "`throughput.csv` and `bm_batch.json`.\n")
+        return "\n".join(md)
+    rows = read_csv(path)
+    for col in ("run", "runner", "workers", "db", "cases", "wall_s", "runs_per_hour", "efficiency",
+                "load_1m_before", "load_1m_after", "repeats"):
+        if col not in rows[0]:
+            raise InputError(f"{path}: no column {col}")
+    cases = rows[0]["cases"]
+    md.append(f"`make bench-throughput`: the {cases} thesis-engine closed loops of `benchmarks/throughput.toml` "
+              "(the ramp upset, 1800 s, five fixed splits x 400 PCG64 seeds), the fastest of "
+              f"{rows[0]['repeats']} runs of each runner; results db in a file on tmpfs unless *memory* (no "
+              "`--db`). Efficiency: runs per hour / (workers x runs per hour of `pmbc batch --jobs 1`); "
+              "`pmbc-mpi` on N > 1 ranks has N - 1 workers (rank 0 hands out and stores). Every run's "
+              "results table dumps to the same bytes (the script checks it). The 1-minute load average "
+              "before and after each run says how busy the 2 cores were: other builds share them.\n")
+    md.append(table(["run", "workers", "db", "wall [s]", "runs per hour", "efficiency", "load before -> after"], [
+        [r["runner"], r["workers"], r["db"], r["wall_s"], f"{num(r['runs_per_hour']):,.0f}",
+         fmt(num(r["efficiency"]), 3), f"{r['load_1m_before']} -> {r['load_1m_after']}"] for r in rows]))
+    by = {r["run"]: r for r in rows}
+    if "batch-1" in by and "batch-1-memory" in by:
+        n = num(cases)
+        db_ms = (num(by["batch-1"]["wall_s"]) - num(by["batch-1-memory"]["wall_s"])) / n * 1e3
+        md.append(f"The results db costs {fmt(db_ms, 3)} ms a case in the whole batch (`--jobs 1` with a db "
+                  "file minus without one).\n")
+    bpath = os.path.join(R, "bm_batch.json")
+    if os.path.isfile(bpath):
+        _, bm = read_bm(bpath)
+        parts = [("BM_CaseScenario", "the case's scenario from the study and its settings JSON"),
+                 ("BM_CaseClosedLoop", "the closed loop (thesis engine, AdaptPar)"),
+                 ("BM_CaseSummaryJson", "the summary JSON and the measures read from it"),
+                 ("BM_StoreOneResult", "storing the result (one transaction, WAL)"),
+                 ("BM_EncodeDecodeOutcome", "pmbc-mpi only: the result encoded and decoded")]
+        whole = bm.get("BM_RunCase")
+        if whole is not None and all(k in bm for k, _ in parts):
+            t_case = to_seconds(whole)
+            rows_t = []
+            for k, what in parts:
+                t = to_seconds(bm[k])
+                rows_t.append([what, f"`{k}`", f"{t * 1e6:.4g}", f"{100 * t / t_case:.3g} %"])
+            loop = bm["BM_CaseClosedLoop"]
+            share = loop.get("engine_share", math.nan)
+            rows_t.insert(2, ["of which the plant engine's Step (timed inside the loop)", "`engine_share`",
+                              f"{to_seconds(loop) * share * 1e6:.4g}",
+                              f"{100 * to_seconds(loop) * share / t_case:.3g} %"])
+            md.append(f"**Where a case's time goes** (`build/benchmarks/bm_batch`, CPU time, median of 3; one "
+                      f"case of Table 6.5, `BM_RunCase` = {t_case * 1e3:.3g} ms; percentages of it):\n")
+            md.append(table(["piece", "benchmark", "CPU [us]", "of a case"], rows_t))
+    return "\n".join(md)
 
 
 def main():
@@ -657,6 +715,8 @@ def build(a):
               "AdaptPar per estimation.")
     sm.append("")
     md[summary_at:summary_at] = ["\n".join(sm)]
+
+    w(throughput_section(R))
 
     w("\n## 7. Reproduce\n")
     w("```\nmake bench                      # everything on this page (builds only the targets it needs)\n"

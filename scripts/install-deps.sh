@@ -6,15 +6,19 @@
 #                                         (pandas, optional for to_pandas(): apt-get install python3-pandas)
 #   bash scripts/install-deps.sh fuzz     and clang and its runtime (libFuzzer, ASan, UBSan), for `make fuzz`
 #   bash scripts/install-deps.sh --mpi    and OpenMPI, for pmbc-mpi (cmake -DPMBC_MPI=ON; make test-mpi)
+#   bash scripts/install-deps.sh bench    and Google Benchmark's compare.py (libbenchmark-tools) with
+#                                         the SciPy it needs, for `make bench-compare`
 set -euo pipefail
 
 with_fuzz=0
 with_mpi=0
+with_bench=0
 for arg in "$@"; do
   case "$arg" in
     fuzz) with_fuzz=1 ;;
     --mpi) with_mpi=1 ;;
-    *) echo "install-deps.sh: unknown argument '$arg' (fuzz or --mpi)" >&2; exit 2 ;;
+    bench) with_bench=1 ;;
+    *) echo "install-deps.sh: unknown argument '$arg' (fuzz, --mpi or bench)" >&2; exit 2 ;;
   esac
 done
 
@@ -30,6 +34,11 @@ packages=(
 )
 if [ "$with_fuzz" -eq 1 ]; then
   packages+=(clang libclang-rt-14-dev)
+fi
+# Comparing two commits' Google Benchmarks (make bench-compare): /usr/share/benchmark/compare.py
+# and the SciPy its U test imports.
+if [ "$with_bench" -eq 1 ]; then
+  packages+=(libbenchmark-tools python3-scipy)
 fi
 # The MPI runner of pmbc batch (pmbc-mpi) only: Debian's OpenMPI.
 mpi_packages=(libopenmpi-dev openmpi-bin)

@@ -178,7 +178,8 @@ CaseOutcome RunCase(const Study& st, const StudyCase& c, int worker, int jobs) {
   const auto wall0 = std::chrono::steady_clock::now();
   const double cpu0 = ThreadCpuSeconds();
   try {
-    const scenario::Scenario sc = st.CaseScenario(c);
+    scenario::Scenario sc = st.CaseScenario(c);
+    sc.options.time_plant = false;  // the rows hold no engine time: no clock reads a pass
     r.settings = scenario::ScenarioSettings(sc).dump();
     std::unique_ptr<model::RandomStream> rng = model::MakeRandomStream(sc.rng, sc.seed);
     const control::ClosedLoopSummary s = control::RunClosedLoop(sc.options, *rng);

@@ -93,15 +93,18 @@ ClosedLoopSummary RunClosedLoop(const ClosedLoopOptions& o,
     if (in.influent.flow_clipped) ++sum.influent_flow_clips;
 
     model::PointValues pv;
-    const auto plant_start = std::chrono::steady_clock::now();
+    std::chrono::steady_clock::time_point plant_start;
+    if (o.time_plant) plant_start = std::chrono::steady_clock::now();
     try {
       pv = engine->Step(in);
     } catch (const model::EngineFailure& e) {
       finish(i);
       throw ClosedLoopFailure(e, sum);
     }
-    sum.plant_time_s +=
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - plant_start).count();
+    if (o.time_plant) {
+      sum.plant_time_s +=
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - plant_start).count();
+    }
     const model::Readings r =
         model::Measure(in.influent.flow_lpm, bfc, pv.ph, instruments, rng, o.instruments);
     // Filter the process variable readings

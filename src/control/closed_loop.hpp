@@ -39,6 +39,10 @@ struct ClosedLoopOptions {
   double initial_base_flow_lpm = 1.11;  //!< bfc = bfsp = 1.11D0 [L/min]
   double iae_start_s = 200.0;           //!< IAE counts control instants with time > this [s]
   double iae_alt_end_s = 1700.0;        //!< iae_0_1700 counts those with time <= this [s]
+  //! Time the engine's Step into the summary's plant_time_s: two clock reads a pass, about
+  //! 10 % of a thesis-engine run on a VM's clock; off leaves plant_time_s 0 (the batch runner,
+  //! which never reads it). Nothing else depends on it.
+  bool time_plant = true;
 };
 
 //! nullopt when valid, else what is wrong.

@@ -3,6 +3,8 @@
 // thesis engine; SolveSpeciation (equilibrium.hpp) is the robust solver.
 #pragma once
 
+#include <array>
+
 #include "model/composition.hpp"
 
 namespace pmbc::model {
@@ -48,5 +50,16 @@ struct ThesisSpeciationResult {
                                                       double kw,
                                                       ThesisNewtonState& state,
                                                       const ThesisNewtonOptions& options = {});
+
+//! Three ThesisSpeciation solves at once (the thesis engine's three points of a pass), their
+//! passes interleaved so that the three Newton chains overlap in the CPU: each result and
+//! state is bit for bit what ThesisSpeciation(c[i], ka[i], kw[i], *state[i], options) gives
+//! (the same code does each pass), only faster.
+[[nodiscard]] std::array<ThesisSpeciationResult, 3> ThesisSpeciation3(
+    const std::array<Composition, 3>& c,
+    const std::array<double, 3>& ka,
+    const std::array<double, 3>& kw,
+    std::array<ThesisNewtonState*, 3> state,
+    const ThesisNewtonOptions& options = {});
 
 }  // namespace pmbc::model

@@ -58,27 +58,8 @@ double ThesisEngine::Solve(const Composition& c,
   const double ka = DissociationConstant(dg, t);
   const double kw = WaterIonProduct(t);
   if (equilibrium_ == ThesisEquilibrium::kNewton) {
-    const ThesisSpeciationResult r = ThesisSpeciation(c, ka, kw, newton_[point], newton_options_);
-    stats_.newton_iterations += r.iterations;
-    stats_.singular_restarts += r.singular_restarts;
-    stats_.negative_restarts += r.negative_restarts;
-    if (!r.converged) {
-      ++stats_.not_converged;
-      std::ostringstream os;
-      os << "the thesis Newton at the " << kPointName[point] << " reached its cap of "
-         << newton_options_.max_passes << " passes without dx or ddelta falling to "
-         << newton_options_.step_tolerance << " mol/L (" << Describe(c, t) << ", dG " << dg
-         << " cal/mol; last x " << newton_[point].x << ", delta " << newton_[point].delta
-         << " mol/L); the listing has no cap and would not stop";
-      if (c.weak_acid < 0.0 || c.strong_acid < 0.0 || c.salt < 0.0 || c.base < 0.0) {
-        os << "; a concentration is negative: the explicit Euler step overshoots below zero when "
-              "dt > 2 tau (tau = 60 V / outflow; dt = "
-           << params_.dt_s << " s)";
-      }
-      os << ". The robust equilibrium (thesis.equilibrium = \"robust\") solves every point";
-      Fail("ThesisSpeciation", kFailNewtonCap, os.str(), state_, ph_so_far);
-    }
-    return r.ph;
+    return NewtonPh(
+        ThesisSpeciation(c, ka, kw, newton_[point], newton_options_), c, dg, t, point, ph_so_far);
   }
   SpeciationOptions o;
   o.ph_guess = ph_guess_[point];
@@ -110,6 +91,34 @@ double ThesisEngine::Solve(const Composition& c,
   return r.ph;
 }
 
+double ThesisEngine::NewtonPh(const ThesisSpeciationResult& r,
+                              const Composition& c,
+                              double dg,
+                              double t,
+                              std::size_t point,
+                              const std::array<double, 4>& ph_so_far) {
+  stats_.newton_iterations += r.iterations;
+  stats_.singular_restarts += r.singular_restarts;
+  stats_.negative_restarts += r.negative_restarts;
+  if (!r.converged) {
+    ++stats_.not_converged;
+    std::ostringstream os;
+    os << "the thesis Newton at the " << kPointName[point] << " reached its cap of "
+       << newton_options_.max_passes << " passes without dx or ddelta falling to "
+       << newton_options_.step_tolerance << " mol/L (" << Describe(c, t) << ", dG " << dg
+       << " cal/mol; last x " << newton_[point].x << ", delta " << newton_[point].delta
+       << " mol/L); the listing has no cap and would not stop";
+    if (c.weak_acid < 0.0 || c.strong_acid < 0.0 || c.salt < 0.0 || c.base < 0.0) {
+      os << "; a concentration is negative: the explicit Euler step overshoots below zero when "
+            "dt > 2 tau (tau = 60 V / outflow; dt = "
+         << params_.dt_s << " s)";
+    }
+    os << ". The robust equilibrium (thesis.equilibrium = \"robust\") solves every point";
+    Fail("ThesisSpeciation", kFailNewtonCap, os.str(), state_, ph_so_far);
+  }
+  return r.ph;
+}
+
 PointValues ThesisEngine::Advance(const MixerInputs& in) {
   // tau = 60 vol / (af + bfc1): DataGen divides by the flow through mixer 1.
   if (!(in.influent.flow_lpm + in.base_flow_1_lpm > 0.0)) {
@@ -134,11 +143,32 @@ PointValues ThesisEngine::Advance(const MixerInputs& in) {
   out.temperature_k = {
       in.influent.temperature_k, state_.mixers[0].temperature_k, state_.mixers[1].temperature_k};
   std::array<double, 4> ph = {kNaN, kNaN, kNaN, kNaN};
-  for (std::size_t i = 0; i < 3; ++i) {
-    Composition c = *comps[i];
-    if (i == 0) c.base = 0.0;  // basek=0.0D0 at the influent
-    ph[i] = Solve(c, g, out.temperature_k[i], i, ph);
-    out.ph[i] = ph[i];
+  if (equilibrium_ == ThesisEquilibrium::kNewton) {
+    // The three points' Newton solves side by side (ThesisSpeciation3: bit for bit the three
+    // ThesisSpeciation calls), then counted and checked in DataGen's order, so that a failure
+    // reports the same point, pHs so far and counters.
+    std::array<Composition, 3> cs{};
+    std::array<double, 3> ka{};
+    std::array<double, 3> kw{};
+    for (std::size_t i = 0; i < 3; ++i) {
+      cs[i] = *comps[i];
+      ka[i] = DissociationConstant(g, out.temperature_k[i]);
+      kw[i] = WaterIonProduct(out.temperature_k[i]);
+    }
+    cs[0].base = 0.0;  // basek=0.0D0 at the influent
+    const std::array<ThesisSpeciationResult, 3> r =
+        ThesisSpeciation3(cs, ka, kw, {&newton_[0], &newton_[1], &newton_[2]}, newton_options_);
+    for (std::size_t i = 0; i < 3; ++i) {
+      ph[i] = NewtonPh(r[i], cs[i], g, out.temperature_k[i], i, ph);
+      out.ph[i] = ph[i];
+    }
+  } else {
+    for (std::size_t i = 0; i < 3; ++i) {
+      Composition c = *comps[i];
+      if (i == 0) c.base = 0.0;  // basek=0.0D0 at the influent
+      ph[i] = Solve(c, g, out.temperature_k[i], i, ph);
+      out.ph[i] = ph[i];
+    }
   }
   if (params_.blender) {
     const double t = state_.blender.temperature_k;

@@ -45,6 +45,14 @@ class ThesisEngine final : public PlantEngine {
                double temperature_k,
                std::size_t point,
                const std::array<double, 4>& ph_so_far);
+  //! The thesis Newton's result `r` at `point` counted in the stats, and its pH; fails
+  //! (kFailNewtonCap) when it did not converge. Solve's and Advance's three-point path.
+  double NewtonPh(const ThesisSpeciationResult& r,
+                  const Composition& c,
+                  double dg,
+                  double temperature_k,
+                  std::size_t point,
+                  const std::array<double, 4>& ph_so_far);
 
   PlantParams params_;
   PlantParams substep_params_;  //!< params_ with dt_s / euler_substeps_

@@ -10,6 +10,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <initializer_list>
@@ -419,6 +421,52 @@ TEST(ThesisSpeciation, MatchesALineByLineTranscriptionOfTheListingBitForBit) {
   EXPECT_GT(with_restarts, 10);
   std::cout << "[ThesisSpeciation] " << compared << " solves equal to the transcription, "
             << with_restarts << " of them with restarts\n";
+}
+
+TEST(ThesisSpeciation, ThreeSideBySideEqualThreeCallsBitForBit) {
+  // ThesisSpeciation3 (the thesis engine's three points of a pass) against three calls, on
+  // draws that converge in different numbers of passes, restart, or reach the cap: every
+  // counter, the state left behind, h and the pH (by their bits: a capped h may be < 0).
+  auto bits = [](double v) { return std::bit_cast<std::uint64_t>(v); };
+  std::mt19937_64 rng(35);
+  long capped = 0;
+  long restarted = 0;
+  for (int i = 0; i < 3000; ++i) {
+    std::array<Composition, 3> c{};
+    std::array<double, 3> ka{};
+    std::array<double, 3> kw{};
+    std::array<ThesisNewtonState, 3> one{};
+    for (std::size_t k = 0; k < 3; ++k) {
+      c[k] = Composition{.weak_acid = LogUniformIn(rng, 1e-6, 0.2),
+                         .strong_acid = LogUniformIn(rng, 1e-6, 0.2),
+                         .salt = LogUniformIn(rng, 1e-6, 0.2),
+                         .base = LogUniformIn(rng, 1e-6, 0.5)};
+      const double t = UniformIn(rng, 273.0, 333.0);
+      ka[k] = DissociationConstant(UniformIn(rng, 3000.0, 9000.0), t);
+      kw[k] = WaterIonProduct(t);
+      if (i % 2 == 1) one[k] = {.x = LogUniformIn(rng, 1e-8, 1e-2), .delta = 0.0};
+    }
+    const ThesisNewtonOptions o{.max_passes = 20 + i % 200};
+    std::array<ThesisNewtonState, 3> three = one;
+    const std::array<ThesisSpeciationResult, 3> r3 =
+        ThesisSpeciation3(c, ka, kw, {&three[0], &three[1], &three[2]}, o);
+    for (std::size_t k = 0; k < 3; ++k) {
+      const ThesisSpeciationResult r = ThesisSpeciation(c[k], ka[k], kw[k], one[k], o);
+      ASSERT_EQ(r3[k].converged, r.converged) << i << " " << k;
+      ASSERT_EQ(r3[k].iterations, r.iterations);
+      ASSERT_EQ(r3[k].singular_restarts, r.singular_restarts);
+      ASSERT_EQ(r3[k].negative_restarts, r.negative_restarts);
+      ASSERT_EQ(bits(r3[k].hydrogen), bits(r.hydrogen));
+      ASSERT_EQ(bits(r3[k].ph), bits(r.ph));
+      ASSERT_EQ(bits(three[k].x), bits(one[k].x));
+      ASSERT_EQ(bits(three[k].delta), bits(one[k].delta));
+      if (!r.converged) ++capped;
+      if (r.singular_restarts + r.negative_restarts > 0) ++restarted;
+    }
+  }
+  // The draws must reach the cap and the restarts, or the lanes' bookkeeping is untested.
+  EXPECT_GT(capped, 10);
+  EXPECT_GT(restarted, 10);
 }
 
 TEST(ThesisSpeciation, NegativeHydrogenRestartIsCounted) {
