@@ -111,7 +111,7 @@ measure() {
 
 measure batch-1 "pmbc batch --jobs 1" 1 file "$PMBC" batch "$STUDY" --jobs 1 --progress none --db @DB
 measure batch-2 "pmbc batch --jobs 2" 2 file "$PMBC" batch "$STUDY" --jobs 2 --progress none --db @DB
-measure batch-1-memory "pmbc batch --jobs 1, no --db" 1 memory "$PMBC" batch "$STUDY" --jobs 1 --progress none
+measure batch-1-memory "pmbc batch --jobs 1 (no --db)" 1 memory "$PMBC" batch "$STUDY" --jobs 1 --progress none
 if [[ $have_mpi -eq 1 ]]; then
   measure mpi-1 "mpirun -np 1 pmbc-mpi" 1 file "${MPIRUN[@]}" -np 1 "$MPI_PMBC" batch "$STUDY" --progress none --db @DB
   measure mpi-2 "mpirun -np 2 pmbc-mpi" 1 file "${MPIRUN[@]}" -np 2 "$MPI_PMBC" batch "$STUDY" --progress none --db @DB

@@ -190,18 +190,21 @@ def throughput_section(R):
         n = num(cases)
         db_ms = (num(by["batch-1"]["wall_s"]) - num(by["batch-1-memory"]["wall_s"])) / n * 1e3
         md.append(f"The results db costs {fmt(db_ms, 3)} ms a case in the whole batch (`--jobs 1` with a db "
-                  "file minus without one).\n")
+                  "file minus without one)" + (": below the noise of the loaded machine, whose runs vary "
+                                               "by more than that" if db_ms < 0 else "") + ".\n")
     bpath = os.path.join(R, "bm_batch.json")
     if os.path.isfile(bpath):
         _, bm = read_bm(bpath)
         parts = [("BM_CaseScenario", "the case's scenario from the study and its settings JSON"),
-                 ("BM_CaseClosedLoop", "the closed loop (thesis engine, AdaptPar)"),
+                 ("BM_CaseClosedLoop", "the closed loop (thesis engine, AdaptPar; with the engine timer, which "
+                                        "RunCase leaves off)"),
                  ("BM_CaseSummaryJson", "the summary JSON and the measures read from it"),
                  ("BM_StoreOneResult", "storing the result (one transaction, WAL)"),
                  ("BM_EncodeDecodeOutcome", "pmbc-mpi only: the result encoded and decoded")]
         whole = bm.get("BM_RunCase")
         if whole is not None and all(k in bm for k, _ in parts):
-            t_case = to_seconds(whole)
+            # The pieces a threaded case is made of (not the MPI encoding): their sum.
+            t_case = sum(to_seconds(bm[k]) for k, _ in parts[:4])
             rows_t = []
             for k, what in parts:
                 t = to_seconds(bm[k])
@@ -212,7 +215,8 @@ def throughput_section(R):
                               f"{to_seconds(loop) * share * 1e6:.4g}",
                               f"{100 * to_seconds(loop) * share / t_case:.3g} %"])
             md.append(f"**Where a case's time goes** (`build/benchmarks/bm_batch`, CPU time, median of 3; one "
-                      f"case of Table 6.5, `BM_RunCase` = {t_case * 1e3:.3g} ms; percentages of it):\n")
+                      f"case of Table 6.5; percentages of the sum of the first four pieces, {t_case * 1e3:.3g} ms; "
+                      f"the whole `BM_RunCase` took {to_seconds(whole) * 1e3:.3g} ms):\n")
             md.append(table(["piece", "benchmark", "CPU [us]", "of a case"], rows_t))
     return "\n".join(md)
 
