@@ -95,12 +95,14 @@ TEST(WorkPrecision, EulerInvariantErrorIsFirstOrderOnTheStepLoopWindow) {
 
 // IDA's max effluent-pH error falls with rtol, with the pH in and out of the error test, by at
 // least a factor 3 per two decades (docs/engines.md 5.4 measures 4 to 10 per decade); its
-// invariants' error (above atol) by at least 10 per two decades: measured 29 to 109. Compared
-// on every invariant (the window's salt, below atol, included) it fell 3.4 from rtol 1e-4 to
-// 1e-6 on the window, the flat error of issue 21.
+// invariants' error (above atol) by at least 5 per two decades: measured 7.2 to 100 with the
+// pH's absolute weight (7.2: the staircase, pH in, rtol 1e-6 to 1e-8, where atol_ph 1e-8 takes
+// over from rtol / ln 10 in the pH's weight). Compared on every invariant (the window's salt,
+// below atol, included) it falls 0.7 from rtol 1e-4 to 1e-6 on the window (0.107 to 0.153), the
+// flat error of issue 21, and the test fails.
 TEST(WorkPrecision, IdaErrorFallsWithRtolWithThePhInAndOutOfTheErrorTest) {
   constexpr double kMinFallPerTwoDecades = 3.0;
-  constexpr double kMinInvariantFallPerTwoDecades = 10.0;
+  constexpr double kMinInvariantFallPerTwoDecades = 5.0;
   for (const Inputs& c : {StaircaseCase(), StepLoopWindow()}) {
     const ReplayResult exact = Replay(c.inputs, EngineKind::kExact, {}, c.initial);
     for (bool ph_in : {true, false}) {
