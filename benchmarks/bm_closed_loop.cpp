@@ -57,7 +57,7 @@ void BM_ClosedLoopStepThesisComputedSplit(benchmark::State& state) {
 }
 BENCHMARK(BM_ClosedLoopStepThesisComputedSplit)->Unit(benchmark::kMillisecond);
 
-// range(0): 0 thesis, 1 exact, 2 ida (rtol 1e-7, pH in the error test).
+// range(0): 0 thesis, 1 exact, 2 ida at its defaults (model::IdaOptions).
 void BM_ClosedLoopStepEngine(benchmark::State& state) {
   pmbc::control::ClosedLoopOptions options;
   const pmbc::model::EngineKind kinds[] = {pmbc::model::EngineKind::kThesis,

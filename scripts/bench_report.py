@@ -163,7 +163,7 @@ def git_commit(root):
 
 def throughput_section(R):
     """The throughput section: benchmarks/results/throughput.csv and bm_batch.json."""
-    md = ["\n## Throughput of the batch runners\n"]
+    md = ["\n## 7. Throughput of the batch runners\n"]
     path = os.path.join(R, "throughput.csv")
     if not os.path.isfile(path):
         md.append("Not measured in this run: `make bench-throughput` (scripts/bench-throughput.sh) writes "
@@ -583,7 +583,7 @@ def build(a):
     failed = [r for r in runs if r["ok"] != "1"]
     w(f"`build/benchmarks/accuracy_paired_engines --out-dir benchmarks/results --seeds {nseeds}`. Paired "
       f"closed loops: each of the step, ramp and regulatory scenarios (base-case controller, 1800 s) with "
-      f"seeds 1-{nseeds} of the PCG64 stream, every seed through the thesis, exact and ida (rtol 1e-7) "
+      f"seeds 1-{nseeds} of the PCG64 stream, every seed through the thesis, exact and ida (at its default tolerances, `model::IdaOptions`) "
       "engines with the same random draws (the engine draws none); each run is "
       "`pmbc run --scenario S --rng pcg64 --seed K --engine E`. The differences are paired by seed; "
       "the interval is Student's t at 95 % over the seeds (`src/batch/stats.hpp`). Runs that failed: "
@@ -662,7 +662,7 @@ def build(a):
     w("\n**One 1800 s closed loop** (step scenario, base-case controller, seed 747, no I/O)\n\n")
     w(table(["closed loop", "CPU [ms]", "IAE"], [
         [f"{n} engine", f"{to_seconds(eng[k]) * 1e3:.3g}", fmt(eng[k].get("iae", math.nan), 4)]
-        for k, n in ((0, "thesis"), (1, "exact"), (2, "ida (rtol 1e-7)"))] + [
+        for k, n in ((0, "thesis"), (1, "exact"), (2, "ida (default tolerances)"))] + [
         [f"thesis engine, {n} estimator", f"{to_seconds(cl_est[k]) * 1e3:.3g}", fmt(cl_est[k].get("iae", math.nan), 4)]
         for k, n in ((0, "AdaptPar"), (1, "Ceres inverted"), (2, "Ceres pH"))]))
     t_thesis = to_seconds(eng[0])
@@ -758,12 +758,14 @@ def build(a):
 
     w(throughput_section(R))
 
-    w("\n## 7. Reproduce\n")
+    w("\n## 8. Reproduce\n")
     w("```\nmake bench                      # everything on this page (builds only the targets it needs)\n"
       "build/benchmarks/accuracy_work_precision --out-dir DIR     # section 3 and 4 (CSV)\n"
       f"build/benchmarks/accuracy_paired_engines --out-dir DIR --seeds {nseeds} --jobs 2   # section 5 (CSV)\n"
       "build/benchmarks/bm_equilibrium; build/benchmarks/bm_estimator; build/benchmarks/bm_closed_loop  # section 6\n"
-      "/usr/bin/python3 scripts/bench_report.py --results DIR --img benchmarks/img --out RESULTS.md\n```\n")
+      "/usr/bin/python3 scripts/bench_report.py --results DIR --img benchmarks/img --out RESULTS.md\n"
+      "make bench-throughput           # section 7 (benchmarks/results/throughput.csv, bm_batch.json)\n"
+      "make bench-compare A=REV B=REV  # two commits' Google Benchmarks, compared by compare.py\n```\n")
     w("The short version of sections 3 and 4 runs in the test suite (`tests/model/work_precision_test.cpp`): "
       "Euler's invariant-error slope (the invariants above atol) within [0.9, 1.1] and IDA's error "
       "falling with rtol, on a shorter "
