@@ -43,6 +43,10 @@ for rev in "$A" "$B"; do
     exit 2
   fi
 done
+if [[ ${SHA[$A]} == "${SHA[$B]}" ]]; then
+  echo "bench-compare.sh: A ($A) and B ($B) are the same commit ${SHA[$A]:0:7}: nothing to compare" >&2
+  exit 2
+fi
 
 WT_PARENT=$(mktemp -d /tmp/pmbc-bench-compare.XXXXXX)
 cleanup() {

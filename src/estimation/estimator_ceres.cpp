@@ -252,7 +252,7 @@ EstimationResult EstimatePrepared(const Prepared& p,
     msg << "converged in " << r.iterations << " iterations, cost " << r.cost;
   }
   if (o.compute_covariance && !r.covariance.rank_deficient && !r.covariance.computed) {
-    msg << "; covariance not scaled: no residual degrees of freedom (" << p.m << " points)";
+    msg << detail::UncomputedCovarianceNote(o, p.m);
   }
   r.message = msg.str();
   return r;

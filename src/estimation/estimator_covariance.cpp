@@ -121,6 +121,20 @@ CovarianceResult ComputeCovariance(FitProblem& f,
   return c;
 }
 
+std::string UncomputedCovarianceNote(const EstimatorOptions& o, int points) {
+  std::string note = "; covariance not ";
+  if (o.covariance_scaling == CovarianceScaling::kResidualVariance) {
+    note.append("scaled: no residual degrees of freedom (");
+    note.append(std::to_string(points));
+    note.append(" points)");
+  } else {
+    note.append("finite (");
+    note.append(ToString(o.covariance_scaling));
+    note.append(" scaling)");
+  }
+  return note;
+}
+
 }  // namespace detail
 
 using detail::Box;

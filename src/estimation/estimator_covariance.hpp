@@ -3,6 +3,8 @@
 // mapped to (Af, dGf) and scaled as the options ask. [docs/estimation.md]
 #pragma once
 
+#include <string>
+
 #include "estimation/ceres_fit_problem.hpp"
 
 namespace pmbc::estimation::detail {
@@ -12,5 +14,10 @@ CovarianceResult ComputeCovariance(FitProblem& f,
                                    const Prepared& p,
                                    const EstimatorOptions& o,
                                    double cost);
+
+//! What a fit's message adds when its covariance was asked for, the Jacobian has full rank and
+//! no finite covariance came out: s^2 with no degrees of freedom (kResidualVariance), or a
+//! propagated or sandwich matrix that is not finite.
+std::string UncomputedCovarianceNote(const EstimatorOptions& o, int points);
 
 }  // namespace pmbc::estimation::detail

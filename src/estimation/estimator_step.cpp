@@ -61,7 +61,13 @@ class StepFunction {
     const std::array<double, 2> at = {x[0], x[1]};
     if (!(last_.has && last_.x == at)) Evaluate(at);
     if (!last_.ok) {
+      // TinySolver ignores the return value: the Jacobian is NaN too, so that its normal
+      // equations are NaN (never uninitialised) and the fit falls back.
       for (int i = 0; i < kPoints; ++i) residuals[i] = std::numeric_limits<double>::quiet_NaN();
+      if (jacobian != nullptr) {
+        for (int i = 0; i < 2 * kPoints; ++i)
+          jacobian[i] = std::numeric_limits<double>::quiet_NaN();
+      }
       return false;
     }
     for (int i = 0; i < kPoints; ++i) {
@@ -244,7 +250,7 @@ LightFit SolveLight(const Prepared& p,
     msg << "converged in " << r.iterations << " iterations, cost " << r.cost;
   }
   if (unscaled) {
-    msg << "; covariance not scaled: no residual degrees of freedom (" << p.m << " points)";
+    msg << detail::UncomputedCovarianceNote(o, p.m);
   }
   r.message = msg.str();
   return out;

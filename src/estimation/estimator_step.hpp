@@ -33,10 +33,13 @@ inline constexpr NameTable<StepFallback> kStepFallbackNames{
 inline std::string ToString(StepFallback f) { return std::string(kStepFallbackNames.Name(f)); }
 
 //! Estimate(data, options, given_start), the controller's per-step path: the same start
-//! (closed form or given, in the box), the same functors and tolerances, the same rank test
-//! and outcome rules. TinySolver has no bounds: its answer is taken only when every point it
-//! evaluated lay inside the box and the solution is farther than bound_tolerance from every
-//! bound, where the box constrains nothing and Estimate's projected steps meet the same
+//! (closed form or given, in the box), the same functors, the same rank test and outcome
+//! rules. Its stopping tests are TinySolver's: gradient_tolerance on TinySolver's scaled
+//! gradient, parameter_tolerance raised to at least 1e-10, no function test (so it stops at
+//! the minimum, where Estimate's function test may stop up to 3.4e-7 short of it on the pH
+//! residual; docs/estimation.md 5). TinySolver has no bounds: its answer is taken only when every
+//! point it evaluated lay inside the box and the solution is farther than bound_tolerance from
+//! every bound, where the box constrains nothing and Estimate's projected steps meet the same
 //! interior minimum; otherwise the fit is Estimate's (`fallback`, when given, says why).
 //! The covariance, when options.compute_covariance, is Estimate's at the solution. Throws
 //! std::invalid_argument when the options are invalid; quiet and deterministic.

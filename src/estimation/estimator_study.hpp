@@ -116,7 +116,8 @@ struct StudyFitOptions {
   //! moves dGf by up to 0.3 cal/mol with the effluent near pH 12, section 9).
   double delta_step_ph = 1e-3;
   //! The Ceres forms' reported covariance: the library's default (the readings' sd
-  //! propagated through each residual), z intervals; kResidualVariance gets t(m - 2).
+  //! propagated through each residual), z intervals; kResidualVariance gets t(1) (s^2 from three
+  //! points; with fewer it has no degree of freedom and no covariance).
   CovarianceScaling covariance = EstimatorOptions{}.covariance_scaling;
 };
 

@@ -289,6 +289,7 @@ void IdaEngine::Restart() {
       y[dae_.OutletIntegralIndex(static_cast<VesselComponent>(c))] = 0.0;
     }
   }
+  influent_ph_ = std::numeric_limits<double>::quiet_NaN();  // a failure below reports none
   influent_ph_ = SolvePoint(0, 0.0);  // constant over the sample: outside the DAE
   if (scalar) {
     // y_a by the scalar solve, y'_d = f(y_d), y'_a from the differentiated constraint.

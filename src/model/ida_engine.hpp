@@ -15,6 +15,7 @@
 #pragma once
 
 #include <array>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -98,8 +99,9 @@ class IdaEngine final : public PlantEngine {
   double next_step_s_ = 0.0;        // IDA's next step at the last stop time; 0: none yet
   std::array<double, 4> ph_guess_;  // each point's previous scalar pH (the influent's, kAfterwards)
   MixerState outlet_integral_{};
-  double influent_ph_ = 0.0;  // the sample's influent pH (outside the DAE)
-  std::vector<double> rel_;   // each component's relative tolerance [-]
+  double influent_ph_ =
+      std::numeric_limits<double>::quiet_NaN();  // the sample's influent pH (outside the DAE)
+  std::vector<double> rel_;                      // each component's relative tolerance [-]
   std::vector<double> saved_y_, saved_yp_, work_;
   std::string last_message_;  // IDA's last error message
 

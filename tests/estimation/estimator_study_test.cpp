@@ -235,7 +235,7 @@ TEST(MonteCarlo, ReportedCoverageIsTheDeltaMethodsForEveryWeightSet) {
   for (const StudyConfig& c : ThesisStudyConfigs()) {
     if (c.form != StudyForm::kThesis) o.configs.push_back(c);
   }
-  o.replicates = 500;
+  o.replicates = 2000;
   const MonteCarloResult r = RunMonteCarlo(o);
   // Both intervals are judged on the same replicates: they differ only where one covers and
   // the other does not. Measured over 2000 replicates: no difference at all. The covariances
@@ -243,8 +243,10 @@ TEST(MonteCarlo, ReportedCoverageIsTheDeltaMethodsForEveryWeightSet) {
   // the weights as precisions (Af, 0.1/0.4/0.5: 91.1 against 96.2 %), and the inverted
   // residual's s^2-scaled one with t(1) (Af, 0.1/0.4/0.5: 91.25 against 96.3 %).
   constexpr double kPairedTol = 0.01;
-  // The aim 93-97 %, widened by 3.5 binomial MCSE of 500 replicates at 95 % (3.4 %).
-  const double band = 3.5 * std::sqrt(0.95 * 0.05 / o.replicates);
+  // The aim 93-97 %, widened by 3 binomial MCSE of 2000 replicates at 95 % (1.5 %): both
+  // sides can fail (the t(1) intervals of the inverted residual's old scaling covered 99.3-99.8 %
+  // at the upset; with 500 replicates the upper side, 100.4 %, could not).
+  const double band = 3.0 * std::sqrt(0.95 * 0.05 / o.replicates);
   for (const ConfigStudy& c : r.configs) {
     SCOPED_TRACE(ToString(c.config.form) + " " + WeightsLabel(c.config.weights));
     EXPECT_EQ(c.used, o.replicates);
