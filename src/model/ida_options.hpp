@@ -79,7 +79,8 @@ inline constexpr NameTable<IdaLinearSolver> kIdaLinearSolverNames{
      {IdaLinearSolver::kEigen, "eigen"},
      {IdaLinearSolver::kSundialsDense, "dense"}}};
 
-//! Settings of the ida engine. Tolerances: IDA's weights are 1 / (rtol |y_i| + atol_i).
+//! Settings of the ida engine. Tolerances: IDA's weights are 1 / (rtol |y_i| + atol_i), but
+//! the pH's (ph_absolute_tolerance).
 struct IdaOptions {
   double rtol = 1e-5;  //!< relative tolerance of every component ([H+] for the pH) [-]
   double atol_concentration =
@@ -88,11 +89,12 @@ struct IdaOptions {
   double atol_ph = 1e-8;           //!< absolute tolerance of the pH components [pH]
   //! The pH's weight is absolute, 1 / (rtol / ln 10 + atol_ph) (IDAWFtolerances): the pH is
   //! already logarithmic, an error e in it is a relative error ln(10) e of [H+], so rtol applies
-  //! to [H+]. false: IDA's 1 / (rtol |pH| + atol_ph), which tightens an acid stream's pH 7-fold
-  //! less than a neutral one's for no reason (docs/engines.md 5.5).
+  //! to [H+]. false: IDA's 1 / (rtol |pH| + atol_ph), which holds a neutral stream's pH (7)
+  //! 3.5 times looser than an acid one's (pH 2) for no reason (docs/engines.md 5.5).
   bool ph_absolute_tolerance = true;
   //! The largest step growth factor after a successful step (IDASetEtaMax) [-]; IDA's own is 2.
-  //! Below 2 IDA does not try to double a step it cannot keep (the trap of docs/engines.md 5.4).
+  //! Tried against the tight-tolerance trap of docs/engines.md 5.4: at 1.2-2 it does not remove
+  //! it (max_steps does).
   double eta_max = 2.0;
   int max_order = 5;  //!< BDF order cap, 1..5 (IDASetMaxOrd) [-]
   //! Step cap (IDASetMaxStep) [s]; infinity: none but the sample (the stop time bounds it).

@@ -20,9 +20,9 @@ namespace {
 using closed_loop_test::RunSummary;
 
 TEST(IdaClosedLoop, StepScenarioRunsToTheEndOverTheThesisSeedsLikeTheExactEngine) {
-  // A sanity range per seed (a lost loop gives several thousand) and the mean within a
-  // quarter of the exact engine's, the level rule of the other engine tests. The ida engine
-  // replays the exact one to 2e-4 pH (ida_engine_test), so the runs should agree closely.
+  // A sanity range per seed (a lost loop gives several thousand) and the mean within 1e-3
+  // relative of the exact engine's (was a quarter before issue 21). The ida engine replays the
+  // exact one to 6.6e-4 pH at its default rtol (ida_engine_test), so the runs agree closely.
   constexpr double kIaeMin = 200.0, kIaeMax = 1500.0;  // [pH s]
   constexpr double kLevelTol = 1e-3;  // they agree to about 3e-5 (docs/engines.md 5.6)
   double ida = 0.0, exact = 0.0;

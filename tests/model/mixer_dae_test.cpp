@@ -298,8 +298,8 @@ TEST(MixerDae, SecondDerivativesOfTheAlgebraicUnknownsAreTheSlopeOfTheirSlopes) 
   // of y'_a (AlgebraicSlopes, checked above) at consistent states along the exact trajectory,
   // h = 1e-4 s: its truncation ~h^2 y'''' ~ 1e-7 of y'' (tau ~ 0.4 s), rounding ~1e-9. The
   // forward difference is first order, ~dt_fd y''' / 2: measured 1.4e-5 to 8.6e-5 of y'' in
-  // the pH forms, 1e-6 at most in x-delta. The bound, 3e-4 of each |y''| (+1e-12 for the
-  // influent's, 0: its inputs are constant), breaks for a wrong formula.
+  // the pH forms, 1e-6 at most in x-delta. The bound, 3e-4 of each |y''| (+1e-12 for a
+  // y'' that is 0), breaks for a wrong formula.
   constexpr double kRelTol = 3e-4;
   constexpr double kAbsTol = 1e-12;
   constexpr double kDtFd = 2e-5;
